@@ -1,0 +1,48 @@
+//! Element-steps per second of an intact, elastic, bonded block (`just bench`).
+//!
+//! Blocks of about 10³, 10⁴ and 10⁵ quadrilaterals on a fixed base, vibrating without damping.
+//! divan reports time per iteration; one iteration is `STEPS` steps of the whole block, and the
+//! throughput counter gives element-steps per second.
+
+use divan::counter::ItemsCount;
+use solver::math::{Mat2, Vec2, mat2};
+use solver::{BondParams, Elastic, IntegratorParams, Support, System};
+
+const STEPS: u64 = 20;
+
+fn main() {
+    divan::main();
+}
+
+fn block(n: usize) -> System {
+    let mesh = solver::mesh::structured_quads(Vec2::zeros(), n as f64 * 0.1, n as f64 * 0.1, n, n);
+    let mut sys = System::new(
+        &mesh,
+        Elastic::default(),
+        BondParams::default(),
+        IntegratorParams::default(),
+    );
+    sys.support(|e| e.p0.y == 0.0 && e.p1.y == 0.0, Support::Fixed);
+    let stretch = mat2(1.0, 0.0, 0.0, 1.0 + 1e-4);
+    for i in 0..sys.elements.len() {
+        sys.elements
+            .set_affine(i, &Vec2::zeros(), &stretch, &Vec2::zeros(), &Mat2::zeros());
+    }
+    sys.time_step();
+    sys
+}
+
+/// `n × n` block: 32² ≈ 10³, 100² = 10⁴, 316² ≈ 10⁵ elements.
+#[divan::bench(args = [32, 100, 316], sample_count = 10)]
+fn bonded_block(bencher: divan::Bencher, n: usize) {
+    let mut sys = block(n);
+    let elements = sys.elements.len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            // A diverged run would make the number meaningless: fail loudly.
+            if let Err(h) = sys.run(STEPS) {
+                panic!("benchmark block diverged: {h}");
+            }
+        });
+}

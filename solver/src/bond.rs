@@ -1,0 +1,206 @@
+//! Bonds: the intact mesh lines.
+//!
+//! Two elements that share an edge in the initial mesh are joined along it by a penalty bond. At a
+//! material point `X` of the edge the two elements place the same point at `x_a(X)` and `x_b(X)`;
+//! the gap `g = x_b − x_a` splits into an opening `δn = g·n` along the current outward normal `n` of
+//! element `a` and a slip `δs = g·s` along the edge. Tractions (paper notation, tension positive):
+//!
+//! `t_n = (p_b / h) δn`, `t_s = (p_b,s / h) δs`,
+//!
+//! with `h = (X_c,b − X_c,a)·n₀` the normal distance between the two reference centroids. This `h`
+//! makes a uniform stress state exactly representable on tensor-product meshes (the gaps are then
+//! compatible around every vertex), so the assembly behaves as the elements in series with bond
+//! layers of compliance `1/p_b`: apparent modulus `1/(1/M + 1/p_b)`.
+//!
+//! The gap is linear along the edge, so two Gauss points integrate the bond energy
+//! `½ ∫ (k_n δn² + k_s δs²) ds` (and therefore the forces) exactly over the reference length.
+
+use crate::element::Elements;
+use crate::math::{Real, Vec2, outer, perp};
+use crate::mesh::SharedEdge;
+use serde::{Deserialize, Serialize};
+
+/// Gauss points on [0, 1] for two-point quadrature.
+pub const GAUSS_2: [Real; 2] = [0.211_324_865_405_187_1, 0.788_675_134_594_812_9];
+
+/// Parameters of the bond law.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BondParams {
+    /// Normal bond penalty as a multiple of the element Young's modulus, p_b / E (default: 50).
+    ///
+    /// The apparent modulus of a bonded assembly is about `1/(1/M + 1/p_b)`: at 50 E the
+    /// plane-strain modulus M of the paper's ice is reproduced within 4%, the wave speed within 2%.
+    /// The cost is a time step about `sqrt(M/(M + p_b))` of the element-only one (0.18 here).
+    pub penalty_factor: Real,
+    /// Shear penalty relative to the normal one, p_b,s / p_b (default: 1).
+    pub shear_ratio: Real,
+}
+
+impl Default for BondParams {
+    fn default() -> Self {
+        Self {
+            penalty_factor: 50.0,
+            shear_ratio: 1.0,
+        }
+    }
+}
+
+/// State of a bond.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondState {
+    /// The mesh line is intact.
+    Intact,
+    /// Broken; its faces interact by contact.
+    Broken,
+}
+
+/// All bonds, as a struct of arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Bonds {
+    /// First element (its CCW order runs along the edge from p0 to p1).
+    pub a: Vec<u32>,
+    /// Second element.
+    pub b: Vec<u32>,
+    /// Lever arms `X_q − X_c,a` of the two Gauss points in element a, m.
+    pub arm_a: Vec<[Vec2; 2]>,
+    /// Lever arms `X_q − X_c,b` in element b, m.
+    pub arm_b: Vec<[Vec2; 2]>,
+    /// Reference edge vector `p1 − p0`, m.
+    pub edge: Vec<Vec2>,
+    /// Normal distance between the reference centroids, h, m.
+    pub h: Vec<Real>,
+    /// Normal stiffness per Gauss point, `(p_b / h) · L / 2`, N/m².
+    pub kn: Vec<Real>,
+    /// Shear stiffness per Gauss point, `(p_b,s / h) · L / 2`, N/m².
+    pub ks: Vec<Real>,
+    /// State.
+    pub state: Vec<BondState>,
+}
+
+/// Tractions of a bond at one Gauss point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondTraction {
+    /// Normal traction, Pa (tension positive).
+    pub normal: Real,
+    /// Shear traction, Pa.
+    pub shear: Real,
+}
+
+impl Bonds {
+    /// Bonds on the shared edges of a mesh whose elements are `elements`, with penalty `p_b` Pa.
+    pub fn from_edges(
+        edges: &[SharedEdge],
+        elements: &Elements,
+        params: &BondParams,
+        young: Real,
+    ) -> Self {
+        let mut bonds = Self::default();
+        for e in edges {
+            bonds.push(
+                e,
+                elements,
+                params.penalty_factor * young,
+                params.shear_ratio,
+            );
+        }
+        bonds
+    }
+
+    /// Adds a bond on edge `e` with normal penalty `pb` Pa and shear ratio `shear_ratio`.
+    pub fn push(&mut self, e: &SharedEdge, elements: &Elements, pb: Real, shear_ratio: Real) {
+        let (a, b) = (e.a as usize, e.b as usize);
+        let (xa, xb) = (elements.ref_centroid[a], elements.ref_centroid[b]);
+        let edge = e.p1 - e.p0;
+        let len = edge.norm();
+        let n0 = -perp(&edge) / len;
+        let h = (xb - xa).dot(&n0);
+        let points = GAUSS_2.map(|s| e.p0 + edge * s);
+        self.a.push(e.a);
+        self.b.push(e.b);
+        self.arm_a.push(points.map(|p| p - xa));
+        self.arm_b.push(points.map(|p| p - xb));
+        self.edge.push(edge);
+        self.h.push(h);
+        self.kn.push(pb / h * 0.5 * len);
+        self.ks.push(pb * shear_ratio / h * 0.5 * len);
+        self.state.push(BondState::Intact);
+    }
+
+    /// Number of bonds (intact and broken).
+    pub fn len(&self) -> usize {
+        self.a.len()
+    }
+
+    /// True if there are no bonds.
+    pub fn is_empty(&self) -> bool {
+        self.a.is_empty()
+    }
+
+    /// Gap `x_b − x_a` of bond `k` at Gauss point `q`, m, and the current unit normal (outward of a).
+    #[inline(always)]
+    pub fn gap(&self, k: usize, q: usize, el: &Elements) -> (Vec2, Vec2) {
+        let (a, b) = (self.a[k] as usize, self.b[k] as usize);
+        let xa = el.c[a] + el.f[a] * self.arm_a[k][q];
+        let xb = el.c[b] + el.f[b] * self.arm_b[k][q];
+        let t = el.f[a] * self.edge[k];
+        (xb - xa, -perp(&t) / t.norm())
+    }
+
+    /// Opening δn and slip δs of bond `k` at Gauss point `q`, m.
+    pub fn opening(&self, k: usize, q: usize, el: &Elements) -> (Real, Real) {
+        let (g, n) = self.gap(k, q, el);
+        (g.dot(&n), g.dot(&-perp(&n)))
+    }
+
+    /// Tractions of bond `k` at Gauss point `q`, Pa.
+    pub fn traction(&self, k: usize, q: usize, el: &Elements) -> BondTraction {
+        let (dn, ds) = self.opening(k, q, el);
+        let half_len = 0.5 * self.edge[k].norm();
+        BondTraction {
+            normal: self.kn[k] / half_len * dn,
+            shear: self.ks[k] / half_len * ds,
+        }
+    }
+
+    /// Adds the forces of all intact bonds to the elements' force accumulators and returns the
+    /// stored bond energy, J/m.
+    pub fn accumulate_forces(&self, el: &mut Elements) -> Real {
+        let mut energy = 0.0;
+        for k in 0..self.len() {
+            if self.state[k] != BondState::Intact {
+                continue;
+            }
+            let (a, b) = (self.a[k] as usize, self.b[k] as usize);
+            let (ca, cb, fa, fb) = (el.c[a], el.c[b], el.f[a], el.f[b]);
+            let t = fa * self.edge[k];
+            let s = t / t.norm(); // unit tangent; the outward normal of a is n = (s.y, −s.x)
+            let (kn, ks) = (self.kn[k], self.ks[k]);
+            let (mut fc_a, mut g_a, mut g_b) = (
+                Vec2::zeros(),
+                crate::math::Mat2::zeros(),
+                crate::math::Mat2::zeros(),
+            );
+            for q in 0..2 {
+                let (ra, rb) = (self.arm_a[k][q], self.arm_b[k][q]);
+                let g = (cb + fb * rb) - (ca + fa * ra);
+                let ds = g.dot(&s);
+                let dn = g.x * s.y - g.y * s.x;
+                // Force on a: towards b. On b: the opposite.
+                let f = Vec2::new(
+                    kn * dn * s.y + ks * ds * s.x,
+                    -kn * dn * s.x + ks * ds * s.y,
+                );
+                energy += 0.5 * (kn * dn * dn + ks * ds * ds);
+                fc_a += f;
+                g_a += outer(&f, &ra);
+                g_b -= outer(&f, &rb);
+            }
+            el.force[a] += fc_a;
+            el.force[b] -= fc_a;
+            el.gforce[a] += g_a;
+            el.gforce[b] += g_b;
+        }
+        energy
+    }
+}

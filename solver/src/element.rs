@@ -1,0 +1,210 @@
+//! Simply deformable convex polygons: the discrete elements.
+//!
+//! Each element carries a uniform (affine) deformation. A material point with reference position
+//! `X` is placed at `x(X) = c + F (X − X_c)`, so an element has six degrees of freedom: the
+//! centroid `c` and the deformation gradient `F`.
+//!
+//! * Kinetic energy: `½ m |ċ|² + ½ Ḟ : (Ḟ J)`, with `J = ρ ∫ (X−X_c)(X−X_c)ᵀ dA`.
+//! * A point force `f` at material point `X` adds `f` to the force on `c` and `f (X−X_c)ᵀ` to the
+//!   generalised force `G` on `F`.
+//! * Internal force on `F`: `−A P`, with the corotational first Piola–Kirchhoff stress `P = R σ'`,
+//!   where `F = R U` (polar), `ε = U − I` and `σ' = C : ε`. This `P` is the exact derivative of the
+//!   stored energy `A ψ(U − I)` (McAdams et al. 2011), so the element is conservative and exerts no
+//!   torque on itself: `U σ'` is symmetric for an isotropic law.
+//! * Equations of motion: `m c̈ = f_c`, `F̈ = G J⁻¹`.
+
+use crate::geometry;
+use crate::math::{Mat2, Real, Vec2};
+use crate::mesh::Mesh;
+
+/// Typed index of an element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ElementId(pub u32);
+
+impl ElementId {
+    /// The index as `usize`.
+    #[inline(always)]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Kinematic constraint of a whole element: `FIX_X` keeps the x coordinate of every material point
+/// (c_x, F_11, F_12 do not move), `FIX_Y` likewise in y. Used for one-dimensional strain states.
+pub type Fixity = u8;
+/// No constraint.
+pub const FREE: Fixity = 0;
+/// Every material point keeps its x coordinate.
+pub const FIX_X: Fixity = 1;
+/// Every material point keeps its y coordinate.
+pub const FIX_Y: Fixity = 2;
+
+/// Element state as a struct of arrays, indexed by [`ElementId`].
+///
+/// Splitting (a later capability) appends elements; nothing is removed mid-step.
+#[derive(Clone, Debug, Default)]
+pub struct Elements {
+    // --- reference configuration (fixed per element) ---
+    /// Reference vertices of all elements, concatenated; element `i` owns
+    /// `vertices[vertex_start[i]..vertex_start[i + 1]]`, counter-clockwise.
+    pub vertices: Vec<Vec2>,
+    /// Offsets into `vertices`; length `len() + 1`.
+    pub vertex_start: Vec<u32>,
+    /// Reference centroid X_c, m.
+    pub ref_centroid: Vec<Vec2>,
+    /// Reference area A, m².
+    pub area: Vec<Real>,
+    /// Size measure sqrt(A), m.
+    pub size: Vec<Real>,
+    /// Inertial mass m = s ρ A (s the mass-scaling factor), kg.
+    pub mass: Vec<Real>,
+    /// Inertial second moment J = s ρ ∫ (X−X_c)(X−X_c)ᵀ dA, kg·m².
+    pub inertia: Vec<Mat2>,
+    /// J⁻¹, 1/(kg·m²).
+    pub inertia_inv: Vec<Mat2>,
+    /// Kinematic constraint flags.
+    pub fixity: Vec<Fixity>,
+
+    // --- kinematic state ---
+    /// Centroid position c, m.
+    pub c: Vec<Vec2>,
+    /// Centroid velocity ċ, m/s (at the half step in the leapfrog scheme).
+    pub v: Vec<Vec2>,
+    /// Deformation gradient F.
+    pub f: Vec<Mat2>,
+    /// Rate Ḟ, 1/s (at the half step).
+    pub fdot: Vec<Mat2>,
+
+    // --- constitutive state ---
+    /// Rotation of the polar decomposition as (cos θ, sin θ).
+    pub rotation: Vec<Vec2>,
+    /// Corotated small strain ε = U − I.
+    pub strain: Vec<Mat2>,
+    /// Corotated stress σ' = C : ε, Pa (tension positive).
+    pub stress: Vec<Mat2>,
+
+    // --- forces of the current step ---
+    /// Force on c, N/m (per unit thickness).
+    pub force: Vec<Vec2>,
+    /// Generalised force G on F, N·m/m.
+    pub gforce: Vec<Mat2>,
+}
+
+impl Elements {
+    /// Elements of a mesh at rest in their reference placement, with density `rho` (kg/m³) and
+    /// inertia scaled by `mass_scaling` (1 for physical mass).
+    pub fn from_mesh(mesh: &Mesh, rho: Real, mass_scaling: Real) -> Self {
+        let mut e = Self::default();
+        e.vertex_start.push(0);
+        for i in 0..mesh.len() {
+            e.push_polygon(&mesh.polygon(i), rho * mass_scaling);
+        }
+        e
+    }
+
+    /// Appends an element at rest in its reference placement. `rho_inertial` is the density used
+    /// for inertia (physical density times mass scaling). Returns its id.
+    pub fn push_polygon(&mut self, poly: &[Vec2], rho_inertial: Real) -> ElementId {
+        if self.vertex_start.is_empty() {
+            self.vertex_start.push(0);
+        }
+        let id = ElementId(self.ref_centroid.len() as u32);
+        let props = geometry::properties(poly);
+        self.vertices.extend_from_slice(poly);
+        self.vertex_start.push(self.vertices.len() as u32);
+        self.ref_centroid.push(props.centroid);
+        self.area.push(props.area);
+        self.size.push(props.area.sqrt());
+        self.mass.push(rho_inertial * props.area);
+        let j = props.second_moment * rho_inertial;
+        self.inertia.push(j);
+        self.inertia_inv
+            .push(j.try_inverse().unwrap_or_else(Mat2::zeros));
+        self.fixity.push(FREE);
+        self.c.push(props.centroid);
+        self.v.push(Vec2::zeros());
+        self.f.push(Mat2::identity());
+        self.fdot.push(Mat2::zeros());
+        self.rotation.push(Vec2::new(1.0, 0.0));
+        self.strain.push(Mat2::zeros());
+        self.stress.push(Mat2::zeros());
+        self.force.push(Vec2::zeros());
+        self.gforce.push(Mat2::zeros());
+        id
+    }
+
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.ref_centroid.len()
+    }
+
+    /// True if there are no elements.
+    pub fn is_empty(&self) -> bool {
+        self.ref_centroid.is_empty()
+    }
+
+    /// Reference vertices of element `i`.
+    pub fn ref_polygon(&self, i: usize) -> &[Vec2] {
+        &self.vertices[self.vertex_start[i] as usize..self.vertex_start[i + 1] as usize]
+    }
+
+    /// Current placement of material point `x_ref` (reference coordinates) of element `i`.
+    #[inline(always)]
+    pub fn place(&self, i: usize, x_ref: &Vec2) -> Vec2 {
+        self.c[i] + self.f[i] * (x_ref - self.ref_centroid[i])
+    }
+
+    /// Velocity of material point `x_ref` of element `i`.
+    #[inline(always)]
+    pub fn velocity_at(&self, i: usize, x_ref: &Vec2) -> Vec2 {
+        self.v[i] + self.fdot[i] * (x_ref - self.ref_centroid[i])
+    }
+
+    /// Current polygon of element `i`.
+    pub fn current_polygon(&self, i: usize) -> Vec<Vec2> {
+        self.ref_polygon(i)
+            .iter()
+            .map(|x| self.place(i, x))
+            .collect()
+    }
+
+    /// Cauchy-like stress in the global frame, `R σ' Rᵀ`, Pa (small strain: no volume factor).
+    pub fn global_stress(&self, i: usize) -> Mat2 {
+        let r = rot(self.rotation[i]);
+        r * self.stress[i] * r.transpose()
+    }
+
+    /// Imposes the affine motion `x = a + B X`, `ẋ = ȧ + Ḃ X` on element `i`.
+    pub fn set_affine(&mut self, i: usize, a: &Vec2, b: &Mat2, adot: &Vec2, bdot: &Mat2) {
+        let xc = self.ref_centroid[i];
+        self.c[i] = a + b * xc;
+        self.f[i] = *b;
+        self.v[i] = adot + bdot * xc;
+        self.fdot[i] = *bdot;
+    }
+
+    /// Kinetic energy of element `i`, J/m: `½ m |ċ|² + ½ Ḟ : (Ḟ J)`.
+    #[inline(always)]
+    pub fn kinetic_energy(&self, i: usize) -> Real {
+        let (v, fd) = (&self.v[i], &self.fdot[i]);
+        0.5 * self.mass[i] * v.norm_squared() + 0.5 * crate::math::ddot(fd, &(fd * self.inertia[i]))
+    }
+
+    /// Linear momentum of element `i`, kg·m/s per m.
+    pub fn momentum(&self, i: usize) -> Vec2 {
+        self.v[i] * self.mass[i]
+    }
+
+    /// Angular momentum of element `i` about the origin, kg·m²/s per m: orbital `m c × ċ` plus spin
+    /// `ε : (F J Ḟᵀ)`.
+    pub fn angular_momentum(&self, i: usize) -> Real {
+        let s = self.f[i] * self.inertia[i] * self.fdot[i].transpose();
+        self.mass[i] * crate::math::cross(&self.c[i], &self.v[i]) + (s.m12 - s.m21)
+    }
+}
+
+/// Rotation matrix from (cos θ, sin θ).
+#[inline(always)]
+pub fn rot(cs: Vec2) -> Mat2 {
+    Mat2::new(cs.x, -cs.y, cs.y, cs.x)
+}

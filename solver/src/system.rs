@@ -1,0 +1,399 @@
+//! The assembled mechanical system: elements, bonds and boundary conditions, advanced by leapfrog.
+
+use crate::bond::{BondParams, Bonds};
+use crate::boundary::{Boundary, Support};
+use crate::element::{Elements, FIX_X, FIX_Y, rot};
+use crate::energy::{Energies, Ledger};
+use crate::integrator::{Damping, IntegratorParams, local_damp};
+use crate::material::Elastic;
+use crate::math::{Mat2, Real, Vec2, ddot};
+use crate::mesh::{BoundaryEdge, Mesh};
+use crate::status::Halt;
+
+/// Smallest det F before an element counts as degenerate (the paper's "near-zero area").
+pub const MIN_DET_F: Real = 1e-3;
+
+/// A bonded assembly of elements with boundary conditions, ready to step.
+#[derive(Clone, Debug)]
+pub struct System {
+    /// Element state.
+    pub elements: Elements,
+    /// Bonds on the shared mesh edges.
+    pub bonds: Bonds,
+    /// Supports and loads.
+    pub boundary: Boundary,
+    /// The mesh's boundary edges, for attaching supports and loads.
+    pub boundary_edges: Vec<BoundaryEdge>,
+    /// Elastic constants of the elements.
+    pub material: Elastic,
+    /// Bond law parameters.
+    pub bond_params: BondParams,
+    /// Integration parameters.
+    pub integrator: IntegratorParams,
+    /// Factor on the dead loads (1 by default; a caller may ramp it).
+    pub load_scale: Real,
+    /// Time, s.
+    pub time: Real,
+    /// Steps taken.
+    pub steps: u64,
+    dt: Option<Real>,
+    omega_max: Option<Real>,
+    ledger: Ledger,
+}
+
+impl System {
+    /// Elements of `mesh` with a bond on every shared edge, no supports and no loads.
+    pub fn new(
+        mesh: &Mesh,
+        material: Elastic,
+        bond_params: BondParams,
+        integrator: IntegratorParams,
+    ) -> Self {
+        let elements = Elements::from_mesh(mesh, material.density, integrator.mass_scaling);
+        let bonds = Bonds::from_edges(
+            &mesh.shared_edges(),
+            &elements,
+            &bond_params,
+            material.young,
+        );
+        Self {
+            elements,
+            bonds,
+            boundary: Boundary::default(),
+            boundary_edges: mesh.boundary_edges(),
+            material,
+            bond_params,
+            integrator,
+            load_scale: 1.0,
+            time: 0.0,
+            steps: 0,
+            dt: None,
+            omega_max: None,
+            ledger: Ledger::default(),
+        }
+    }
+
+    /// Bond penalty p_b, Pa.
+    pub fn bond_penalty(&self) -> Real {
+        self.bond_params.penalty_factor * self.material.young
+    }
+
+    /// Supports every boundary edge for which `select` is true. Returns how many.
+    pub fn support(&mut self, select: impl Fn(&BoundaryEdge) -> bool, support: Support) -> usize {
+        let pb = self.bond_penalty();
+        let edges: Vec<_> = self
+            .boundary_edges
+            .iter()
+            .filter(|e| select(e))
+            .copied()
+            .collect();
+        for e in &edges {
+            self.boundary.support_edge(e, &self.elements, support, pb);
+        }
+        self.invalidate_time_step();
+        edges.len()
+    }
+
+    /// Loads every boundary edge for which `select` is true with the uniform traction `t`, Pa.
+    pub fn load(&mut self, select: impl Fn(&BoundaryEdge) -> bool, t: Vec2) -> usize {
+        let edges: Vec<_> = self
+            .boundary_edges
+            .iter()
+            .filter(|e| select(e))
+            .copied()
+            .collect();
+        for e in &edges {
+            self.boundary.traction_on_edge(e, &self.elements, t);
+        }
+        edges.len()
+    }
+
+    /// Forgets the time step, so it is estimated again (after stiffness changes).
+    pub fn invalidate_time_step(&mut self) {
+        self.dt = None;
+        self.omega_max = None;
+    }
+
+    /// The time step in use, s: the fixed one if given, else `safety · 2/ω_max`.
+    pub fn time_step(&mut self) -> Real {
+        if let Some(dt) = self.dt {
+            return dt;
+        }
+        let dt = match self.integrator.time_step {
+            Some(dt) => dt,
+            None => self.integrator.safety_factor * self.critical_time_step(),
+        };
+        self.dt = Some(dt);
+        dt
+    }
+
+    /// The critical step of leapfrog, `2/ω_max`, s.
+    pub fn critical_time_step(&mut self) -> Real {
+        let w = match self.omega_max {
+            Some(w) => w,
+            None => {
+                let w = self.estimate_max_frequency();
+                self.omega_max = Some(w);
+                w
+            }
+        };
+        if w > 0.0 { 2.0 / w } else { Real::INFINITY }
+    }
+
+    /// Energies at the last completed step.
+    pub fn energies(&self) -> Energies {
+        self.ledger.now
+    }
+
+    /// Relative energy balance error at the last step, and the largest so far.
+    pub fn energy_error(&self) -> (Real, Real) {
+        (self.ledger.error(), self.ledger.max_error)
+    }
+
+    /// Total linear momentum, kg·m/s per m.
+    pub fn momentum(&self) -> Vec2 {
+        (0..self.elements.len())
+            .map(|i| self.elements.momentum(i))
+            .sum()
+    }
+
+    /// Total angular momentum about the origin, kg·m²/s per m.
+    pub fn angular_momentum(&self) -> Real {
+        (0..self.elements.len())
+            .map(|i| self.elements.angular_momentum(i))
+            .sum()
+    }
+
+    /// Advances `n` steps, stopping early on divergence or a degenerate element.
+    pub fn run(&mut self, n: u64) -> Result<(), Halt> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Evaluates all forces at the current placement without moving anything: fills the elements'
+    /// force accumulators (internal, bonds, supports, loads) and stresses. Returns the stored
+    /// energies (elements, bonds), J/m.
+    pub fn compute_forces(&mut self) -> (Real, Real) {
+        let el = &mut self.elements;
+        el.force.fill(Vec2::zeros());
+        el.gforce.fill(Mat2::zeros());
+        let pe_bonds =
+            self.bonds.accumulate_forces(el) + self.boundary.accumulate_ground_forces(el);
+        self.boundary.accumulate_loads(el, self.load_scale);
+        (internal_forces(el, &self.material), pe_bonds)
+    }
+
+    /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`.
+    pub fn step(&mut self) -> Result<(), Halt> {
+        let dt = self.time_step();
+        if self.steps == 0 {
+            self.ledger.ke_half = (0..self.elements.len())
+                .map(|i| self.elements.kinetic_energy(i))
+                .sum();
+        }
+        let el = &mut self.elements;
+        el.force.fill(Vec2::zeros());
+        el.gforce.fill(Mat2::zeros());
+        let mut pe_bonds = self.bonds.accumulate_forces(el);
+        pe_bonds += self.boundary.accumulate_ground_forces(el);
+        self.boundary.accumulate_loads(el, self.load_scale);
+        let p_ext_old = self.boundary.load_power(el, self.load_scale);
+
+        let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
+        let damping = self.integrator.damping;
+        let (mut pe_el, mut ke_half, mut p_damp) = (0.0, 0.0, 0.0);
+        let mut degenerate: Option<(u32, Real)> = None;
+        for i in 0..el.len() {
+            let f = el.f[i];
+            let det = f.determinant();
+            if det < MIN_DET_F && degenerate.is_none() {
+                degenerate = Some((i as u32, det));
+            }
+            let (cs, sn, u) = crate::math::polar(&f);
+            let eps = u - Mat2::identity();
+            let tr = lambda * (eps.m11 + eps.m22);
+            let sigma = Mat2::new(
+                tr + two_mu * eps.m11,
+                two_mu * eps.m12,
+                two_mu * eps.m21,
+                tr + two_mu * eps.m22,
+            );
+            let area = el.area[i];
+            pe_el += 0.5 * area * ddot(&sigma, &eps);
+            let r = rot(Vec2::new(cs, sn));
+            el.rotation[i] = Vec2::new(cs, sn);
+            el.strain[i] = eps;
+            el.stress[i] = sigma;
+
+            let mut fc = el.force[i];
+            let mut g = el.gforce[i] - r * sigma * area;
+            let (v0, fd0) = (el.v[i], el.fdot[i]);
+            let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
+            let (mut v1, mut fd1) = match damping {
+                Damping::None => (v0 + fc * (dt / m), fd0 + g * jinv * dt),
+                Damping::MassProportional { alpha } => {
+                    let (a, b) = (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
+                    ((v0 * a + fc * (dt / m)) * b, (fd0 * a + g * jinv * dt) * b)
+                }
+                Damping::Local { alpha } => {
+                    fc = Vec2::new(local_damp(fc.x, v0.x, alpha), local_damp(fc.y, v0.y, alpha));
+                    g = Mat2::new(
+                        local_damp(g.m11, fd0.m11, alpha),
+                        local_damp(g.m12, fd0.m12, alpha),
+                        local_damp(g.m21, fd0.m21, alpha),
+                        local_damp(g.m22, fd0.m22, alpha),
+                    );
+                    (v0 + fc * (dt / m), fd0 + g * jinv * dt)
+                }
+            };
+            let fix = el.fixity[i];
+            if fix & FIX_X != 0 {
+                v1.x = 0.0;
+                fd1.m11 = 0.0;
+                fd1.m12 = 0.0;
+            }
+            if fix & FIX_Y != 0 {
+                v1.y = 0.0;
+                fd1.m21 = 0.0;
+                fd1.m22 = 0.0;
+            }
+            // Dissipated power at the mid-step velocity: kinetic change minus the work of the
+            // undamped forces (exact for the bookkeeping identity, whatever the damping law).
+            let ke0 = 0.5 * m * v0.norm_squared() + 0.5 * ddot(&fd0, &(fd0 * j));
+            let ke1 = 0.5 * m * v1.norm_squared() + 0.5 * ddot(&fd1, &(fd1 * j));
+            if !matches!(damping, Damping::None) {
+                let (vm, fdm) = ((v0 + v1) * 0.5, (fd0 + fd1) * 0.5);
+                let g_undamped = el.gforce[i] - r * sigma * area;
+                let work = el.force[i].dot(&vm) + ddot(&g_undamped, &fdm);
+                p_damp += work - (ke1 - ke0) / dt;
+            }
+            ke_half += ke1;
+            el.v[i] = v1;
+            el.fdot[i] = fd1;
+            el.c[i] += v1 * dt;
+            el.f[i] += fd1 * dt;
+        }
+        let p_ext_new = self.boundary.load_power(&self.elements, self.load_scale);
+        let p_ext = 0.5 * (p_ext_old + p_ext_new);
+        self.ledger
+            .book(dt, ke_half, (pe_el, pe_bonds), p_ext, p_damp);
+        self.time += dt;
+        self.steps += 1;
+        self.check_health(degenerate)
+    }
+
+    fn check_health(&self, degenerate: Option<(u32, Real)>) -> Result<(), Halt> {
+        let e = self.ledger.now;
+        let step = self.steps;
+        if !(e.kinetic.is_finite() && e.mechanical().is_finite()) {
+            return Err(Halt::NonFinite { step });
+        }
+        let input = self.ledger.initial.unwrap_or(0.0).abs() + e.external_work.abs();
+        if input > 0.0 {
+            let ratio = e.mechanical() / input;
+            if ratio > self.integrator.divergence_growth {
+                return Err(Halt::EnergyGrowth { step, ratio });
+            }
+        }
+        if let Some((element, det)) = degenerate {
+            return Err(Halt::Degenerate { step, element, det });
+        }
+        Ok(())
+    }
+
+    /// Highest natural frequency ω_max of the linearised assembly about its reference placement
+    /// (elements, bonds and supports), rad/s, by power iteration on `M⁻¹K` with the Rayleigh
+    /// quotient `vᵀKv / vᵀMv`. Converged to 1e-6 relative or 400 iterations. The quotient approaches
+    /// ω_max² from below; the safety factor covers the rest.
+    pub fn estimate_max_frequency(&self) -> Real {
+        let mut el = self.elements.clone();
+        let n = el.len();
+        if n == 0 {
+            return 0.0;
+        }
+        // Deterministic, sign-mixed start vector (excites the highest, checkerboard-like modes).
+        let hash = |i: usize, k: usize| -> Real {
+            let x = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ (k as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+            let x = (x ^ (x >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            ((x >> 11) as Real / (1u64 << 53) as Real) - 0.5
+        };
+        let mut vc: Vec<Vec2> = (0..n).map(|i| Vec2::new(hash(i, 0), hash(i, 1))).collect();
+        let mut vf: Vec<Mat2> = (0..n)
+            .map(|i| Mat2::new(hash(i, 2), hash(i, 3), hash(i, 4), hash(i, 5)) / el.size[i])
+            .collect();
+        let h_min = el.size.iter().copied().fold(Real::INFINITY, Real::min);
+        let mut lambda_old = 0.0;
+        let mut lambda = 0.0;
+        for _ in 0..400 {
+            for i in 0..n {
+                let fix = el.fixity[i];
+                if fix & FIX_X != 0 {
+                    vc[i].x = 0.0;
+                    vf[i].m11 = 0.0;
+                    vf[i].m12 = 0.0;
+                }
+                if fix & FIX_Y != 0 {
+                    vc[i].y = 0.0;
+                    vf[i].m21 = 0.0;
+                    vf[i].m22 = 0.0;
+                }
+            }
+            let norm2: Real = (0..n)
+                .map(|i| el.mass[i] * vc[i].norm_squared() + ddot(&vf[i], &(vf[i] * el.inertia[i])))
+                .sum();
+            if norm2 <= 0.0 {
+                return 0.0;
+            }
+            let inv = 1.0 / norm2.sqrt();
+            let dmax = (0..n)
+                .map(|i| (vc[i].norm() + vf[i].norm() * el.size[i]) * inv)
+                .fold(0.0, Real::max);
+            let eps = 1e-7 * h_min / dmax;
+            for i in 0..n {
+                vc[i] *= inv;
+                vf[i] *= inv;
+                el.c[i] = el.ref_centroid[i] + vc[i] * eps;
+                el.f[i] = Mat2::identity() + vf[i] * eps;
+            }
+            el.force.fill(Vec2::zeros());
+            el.gforce.fill(Mat2::zeros());
+            self.bonds.accumulate_forces(&mut el);
+            self.boundary.accumulate_ground_forces(&mut el);
+            internal_forces(&mut el, &self.material);
+            let mut rq = 0.0;
+            for i in 0..n {
+                let (fc, g) = (el.force[i], el.gforce[i]);
+                // K v = −f/ε
+                rq -= (vc[i].dot(&fc) + ddot(&vf[i], &g)) / eps;
+                vc[i] = -fc / (el.mass[i] * eps);
+                vf[i] = -(g * el.inertia_inv[i]) / eps;
+            }
+            lambda = rq;
+            if (lambda - lambda_old).abs() <= 1e-6 * lambda.abs() {
+                break;
+            }
+            lambda_old = lambda;
+        }
+        lambda.max(0.0).sqrt()
+    }
+}
+
+/// Corotational internal forces of all elements: updates rotation, strain and stress, subtracts
+/// `A R σ'` from the generalised forces, and returns the stored elastic energy, J/m.
+pub fn internal_forces(el: &mut Elements, material: &Elastic) -> Real {
+    let mut energy = 0.0;
+    for i in 0..el.len() {
+        let (cs, sn, u) = crate::math::polar(&el.f[i]);
+        let eps = u - Mat2::identity();
+        let sigma = material.stress(&eps);
+        energy += 0.5 * el.area[i] * ddot(&sigma, &eps);
+        el.rotation[i] = Vec2::new(cs, sn);
+        el.strain[i] = eps;
+        el.stress[i] = sigma;
+        el.gforce[i] -= rot(Vec2::new(cs, sn)) * sigma * el.area[i];
+    }
+    energy
+}
