@@ -1,10 +1,13 @@
-//! Energy accounting.
+//! Energy accounting consistent with leapfrog.
 //!
-//! With velocities at half steps, the work identity of leapfrog is exact:
-//! `KE_{n+½} − KE_{n−½} = Δt (f_n − d_n) · v̄_n`, with `v̄_n = (v_{n−½} + v_{n+½})/2`. The ledger
-//! reports at integer steps: `KE_n = (KE_{n−½} + KE_{n+½})/2`, the stored energy at `x_n`, and the
-//! external work and damping dissipation accumulated with the same half-step weights. The only
-//! remaining error of `KE + PE + D − W = E_0` is the `O(Δt²)` error of leapfrog itself.
+//! Velocities live at half steps. The kinetic energy at step n is the product form
+//! `K_n = ½ v_{n−½} · M v_{n+½}`, for which leapfrog conserves `K_n + PE(x_n)` exactly on a linear
+//! system (it is the scheme's discrete energy). For any force `g` applied at step k,
+//! `K_{k+1} − K_k = ½Δt v_{k+½}·g_k + ½Δt v_{k+½}·g_{k+1}`, so the work of the external loads and
+//! of damping is booked in two halves at every step: `½Δt v_{k−½}·g_k` (before the kick) and
+//! `½Δt v_{k+½}·g_k` (after it). Then `K + PE + D − W` is constant to round-off for linear elastic
+//! systems, with or without damping, and its drift measures the nonlinearity and round-off alone.
+//! `K_n` can turn negative only beyond the stability limit.
 
 use crate::math::Real;
 use serde::{Deserialize, Serialize};
@@ -12,7 +15,7 @@ use serde::{Deserialize, Serialize};
 /// Energies per unit thickness, J/m.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Energies {
-    /// Kinetic energy.
+    /// Kinetic energy (leapfrog product form, see the module docs).
     pub kinetic: Real,
     /// Elastic energy stored in the elements.
     pub elastic_elements: Real,
@@ -41,11 +44,9 @@ impl Energies {
 pub(crate) struct Ledger {
     /// Energies at the last completed step.
     pub now: Energies,
-    /// Kinetic energy at the last half step.
-    pub ke_half: Real,
-    /// Work and dissipation accumulated up to the last half step.
-    pub work_half: Real,
-    pub damping_half: Real,
+    /// Work and dissipation booked so far (including the after-kick half of the last step).
+    pub work: Real,
+    pub damping: Real,
     /// Balance at the first step.
     pub initial: Option<Real>,
     /// Largest magnitude seen, for relative balance errors.
@@ -54,33 +55,41 @@ pub(crate) struct Ledger {
     pub max_error: Real,
 }
 
+/// Half-step powers of one step, each `v·g` summed over the system (W/m).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct StepPowers {
+    /// Kinetic energy in product form, `½ v_{n−½}·M v_{n+½}`.
+    pub kinetic: Real,
+    /// Stored energies at x_n (elements, bonds).
+    pub stored: (Real, Real),
+    /// External loads: `v_{n−½}·f_n` and `v_{n+½}·f_n`.
+    pub ext_before: Real,
+    pub ext_after: Real,
+    /// Damping forces: `v_{n−½}·d_n` and `v_{n+½}·d_n` (negative when dissipating).
+    pub damp_before: Real,
+    pub damp_after: Real,
+}
+
 impl Ledger {
-    /// Books step n: stored energies at x_n, powers at v̄_n, and the new half-step kinetic energy.
-    pub fn book(
-        &mut self,
-        dt: Real,
-        ke_new_half: Real,
-        stored: (Real, Real),
-        p_ext: Real,
-        p_damp: Real,
-    ) {
-        let work_new_half = self.work_half + dt * p_ext;
-        let damp_new_half = self.damping_half + dt * p_damp;
+    /// Books step n.
+    pub fn book(&mut self, dt: Real, p: StepPowers) {
+        let h = 0.5 * dt;
+        self.work += h * p.ext_before;
+        self.damping -= h * p.damp_before;
         self.now = Energies {
-            kinetic: 0.5 * (self.ke_half + ke_new_half),
-            elastic_elements: stored.0,
-            elastic_bonds: stored.1,
-            external_work: 0.5 * (self.work_half + work_new_half),
-            damping: 0.5 * (self.damping_half + damp_new_half),
+            kinetic: p.kinetic,
+            elastic_elements: p.stored.0,
+            elastic_bonds: p.stored.1,
+            external_work: self.work,
+            damping: self.damping,
         };
-        self.ke_half = ke_new_half;
-        self.work_half = work_new_half;
-        self.damping_half = damp_new_half;
+        self.work += h * p.ext_after;
+        self.damping -= h * p.damp_after;
         let e = self.now;
         let initial = *self.initial.get_or_insert(e.balance());
         self.scale = self
             .scale
-            .max(e.mechanical())
+            .max(e.mechanical().abs())
             .max(e.external_work.abs())
             .max(e.damping.abs())
             .max(initial.abs());

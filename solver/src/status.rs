@@ -71,3 +71,5 @@ impl std::fmt::Display for Halt {
         }
     }
 }
+
+impl std::error::Error for Halt {}

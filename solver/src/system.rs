@@ -3,7 +3,7 @@
 use crate::bond::{BondParams, Bonds};
 use crate::boundary::{Boundary, Support};
 use crate::element::{Elements, FIX_X, FIX_Y, rot};
-use crate::energy::{Energies, Ledger};
+use crate::energy::{Energies, Ledger, StepPowers};
 use crate::integrator::{Damping, IntegratorParams, local_damp};
 use crate::material::Elastic;
 use crate::math::{Mat2, Real, Vec2, ddot};
@@ -114,20 +114,25 @@ impl System {
         self.omega_max = None;
     }
 
-    /// The time step in use, s: the fixed one if given, else `safety · 2/ω_max`.
+    /// The time step in use, s: the fixed one if given, else `safety · 2/ω_max`, reduced by
+    /// [`damping_step_factor`] for local damping.
     pub fn time_step(&mut self) -> Real {
         if let Some(dt) = self.dt {
             return dt;
         }
         let dt = match self.integrator.time_step {
             Some(dt) => dt,
-            None => self.integrator.safety_factor * self.critical_time_step(),
+            None => {
+                self.integrator.safety_factor
+                    * self.critical_time_step()
+                    * damping_step_factor(&self.integrator.damping)
+            }
         };
         self.dt = Some(dt);
         dt
     }
 
-    /// The critical step of leapfrog, `2/ω_max`, s.
+    /// The critical step of undamped leapfrog, `2/ω_max`, s.
     pub fn critical_time_step(&mut self) -> Real {
         let w = match self.omega_max {
             Some(w) => w,
@@ -188,22 +193,18 @@ impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`.
     pub fn step(&mut self) -> Result<(), Halt> {
         let dt = self.time_step();
-        if self.steps == 0 {
-            self.ledger.ke_half = (0..self.elements.len())
-                .map(|i| self.elements.kinetic_energy(i))
-                .sum();
-        }
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
         let mut pe_bonds = self.bonds.accumulate_forces(el);
         pe_bonds += self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
-        let p_ext_old = self.boundary.load_power(el, self.load_scale);
+        let ext_before = self.boundary.load_power(el, self.load_scale);
 
         let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
         let damping = self.integrator.damping;
-        let (mut pe_el, mut ke_half, mut p_damp) = (0.0, 0.0, 0.0);
+        let damped = !matches!(damping, Damping::None);
+        let (mut pe_el, mut kinetic, mut damp_before, mut damp_after) = (0.0, 0.0, 0.0, 0.0);
         let mut degenerate: Option<(u32, Real)> = None;
         for i in 0..el.len() {
             let f = el.f[i];
@@ -222,13 +223,12 @@ impl System {
             );
             let area = el.area[i];
             pe_el += 0.5 * area * ddot(&sigma, &eps);
-            let r = rot(Vec2::new(cs, sn));
             el.rotation[i] = Vec2::new(cs, sn);
             el.strain[i] = eps;
             el.stress[i] = sigma;
 
-            let mut fc = el.force[i];
-            let mut g = el.gforce[i] - r * sigma * area;
+            let fc = el.force[i];
+            let g = el.gforce[i] - rot(Vec2::new(cs, sn)) * sigma * area;
             let (v0, fd0) = (el.v[i], el.fdot[i]);
             let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
             let (mut v1, mut fd1) = match damping {
@@ -238,8 +238,9 @@ impl System {
                     ((v0 * a + fc * (dt / m)) * b, (fd0 * a + g * jinv * dt) * b)
                 }
                 Damping::Local { alpha } => {
-                    fc = Vec2::new(local_damp(fc.x, v0.x, alpha), local_damp(fc.y, v0.y, alpha));
-                    g = Mat2::new(
+                    let fc =
+                        Vec2::new(local_damp(fc.x, v0.x, alpha), local_damp(fc.y, v0.y, alpha));
+                    let g = Mat2::new(
                         local_damp(g.m11, fd0.m11, alpha),
                         local_damp(g.m12, fd0.m12, alpha),
                         local_damp(g.m21, fd0.m21, alpha),
@@ -259,26 +260,31 @@ impl System {
                 fd1.m21 = 0.0;
                 fd1.m22 = 0.0;
             }
-            // Dissipated power at the mid-step velocity: kinetic change minus the work of the
-            // undamped forces (exact for the bookkeeping identity, whatever the damping law).
-            let ke0 = 0.5 * m * v0.norm_squared() + 0.5 * ddot(&fd0, &(fd0 * j));
-            let ke1 = 0.5 * m * v1.norm_squared() + 0.5 * ddot(&fd1, &(fd1 * j));
-            if !matches!(damping, Damping::None) {
-                let (vm, fdm) = ((v0 + v1) * 0.5, (fd0 + fd1) * 0.5);
-                let g_undamped = el.gforce[i] - r * sigma * area;
-                let work = el.force[i].dot(&vm) + ddot(&g_undamped, &fdm);
-                p_damp += work - (ke1 - ke0) / dt;
+            if damped {
+                // The damping force is whatever the kick did beyond the undamped forces.
+                let dc = (v1 - v0) * (m / dt) - fc;
+                let dg = (fd1 - fd0) * j / dt - g;
+                damp_before += v0.dot(&dc) + ddot(&fd0, &dg);
+                damp_after += v1.dot(&dc) + ddot(&fd1, &dg);
             }
-            ke_half += ke1;
+            kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
             el.v[i] = v1;
             el.fdot[i] = fd1;
             el.c[i] += v1 * dt;
             el.f[i] += fd1 * dt;
         }
-        let p_ext_new = self.boundary.load_power(&self.elements, self.load_scale);
-        let p_ext = 0.5 * (p_ext_old + p_ext_new);
-        self.ledger
-            .book(dt, ke_half, (pe_el, pe_bonds), p_ext, p_damp);
+        let ext_after = self.boundary.load_power(&self.elements, self.load_scale);
+        self.ledger.book(
+            dt,
+            StepPowers {
+                kinetic,
+                stored: (pe_el, pe_bonds),
+                ext_before,
+                ext_after,
+                damp_before,
+                damp_after,
+            },
+        );
         self.time += dt;
         self.steps += 1;
         self.check_health(degenerate)
@@ -292,7 +298,7 @@ impl System {
         }
         let input = self.ledger.initial.unwrap_or(0.0).abs() + e.external_work.abs();
         if input > 0.0 {
-            let ratio = e.mechanical() / input;
+            let ratio = (e.kinetic.abs() + e.elastic_elements + e.elastic_bonds) / input;
             if ratio > self.integrator.divergence_growth {
                 return Err(Halt::EnergyGrowth { step, ratio });
             }
@@ -396,4 +402,15 @@ pub fn internal_forces(el: &mut Elements, material: &Elastic) -> Real {
         el.gforce[i] -= rot(Vec2::new(cs, sn)) * sigma * el.area[i];
     }
     energy
+}
+
+/// Factor on the critical step that a damping law needs. Local damping multiplies a force that
+/// opposes the motion by up to `1 + α`, which raises the effective stiffness by as much, so the stable
+/// step shrinks by `1/sqrt(1 + α)` (without this, α = 0.8 at a safety factor of 0.8 diverges).
+/// Mass-proportional damping, integrated semi-implicitly, needs no reduction.
+pub fn damping_step_factor(damping: &Damping) -> Real {
+    match damping {
+        Damping::Local { alpha } => 1.0 / (1.0 + alpha).sqrt(),
+        Damping::None | Damping::MassProportional { .. } => 1.0,
+    }
 }
