@@ -62,10 +62,10 @@ pub struct Bonds {
     pub a: Vec<u32>,
     /// Second element.
     pub b: Vec<u32>,
-    /// Lever arms `X_q − X_c,a` of the two Gauss points in element a, m.
-    pub arm_a: Vec<[Vec2; 2]>,
-    /// Lever arms `X_q − X_c,b` in element b, m.
-    pub arm_b: Vec<[Vec2; 2]>,
+    /// Lever arm `X_m − X_c,a` of the edge midpoint in element a, m.
+    pub arm_a: Vec<Vec2>,
+    /// Lever arm `X_m − X_c,b` of the edge midpoint in element b, m.
+    pub arm_b: Vec<Vec2>,
     /// Reference edge vector `p1 − p0`, m.
     pub edge: Vec<Vec2>,
     /// Normal distance between the reference centroids, h, m.
@@ -115,11 +115,11 @@ impl Bonds {
         let len = edge.norm();
         let n0 = -perp(&edge) / len;
         let h = (xb - xa).dot(&n0);
-        let points = GAUSS_2.map(|s| e.p0 + edge * s);
+        let mid = e.p0 + edge * 0.5;
         self.a.push(e.a);
         self.b.push(e.b);
-        self.arm_a.push(points.map(|p| p - xa));
-        self.arm_b.push(points.map(|p| p - xb));
+        self.arm_a.push(mid - xa);
+        self.arm_b.push(mid - xb);
         self.edge.push(edge);
         self.h.push(h);
         self.kn.push(pb / h * 0.5 * len);
@@ -141,8 +141,9 @@ impl Bonds {
     #[inline(always)]
     pub fn gap(&self, k: usize, q: usize, el: &Elements) -> (Vec2, Vec2) {
         let (a, b) = (self.a[k] as usize, self.b[k] as usize);
-        let xa = el.c[a] + el.f[a] * self.arm_a[k][q];
-        let xb = el.c[b] + el.f[b] * self.arm_b[k][q];
+        let along = self.edge[k] * (GAUSS_2[q] - 0.5);
+        let xa = el.c[a] + el.f[a] * (self.arm_a[k] + along);
+        let xb = el.c[b] + el.f[b] * (self.arm_b[k] + along);
         let t = el.f[a] * self.edge[k];
         (xb - xa, -perp(&t) / t.norm())
     }
@@ -164,42 +165,49 @@ impl Bonds {
     }
 
     /// Adds the forces of all intact bonds to the elements' force accumulators and returns the
-    /// stored bond energy, J/m.
-    pub fn accumulate_forces(&self, el: &mut Elements) -> Real {
+    /// stored bond energy, J/m (computed only when `ENERGY` is true, else 0).
+    ///
+    /// The two-point Gauss sum is evaluated in closed form about the edge midpoint: with the gap
+    /// `g(ξ) = g_m + ξ d` along the edge (`d = (F_b − F_a) e`, ξ = ±1/(2√3) at the Gauss points) and
+    /// `K = k_n n nᵀ + k_s s sᵀ` per point, the force on a is `2 K g_m`, its generalised force
+    /// `2 K g_m r_mᵀ + (1/6) K d eᵀ`, and the energy `g_mᵀ K g_m + (1/12) dᵀ K d` — the same numbers
+    /// as the two-point sum, with half the arithmetic.
+    pub fn accumulate_forces<const ENERGY: bool>(&self, el: &mut Elements) -> Real {
         let mut energy = 0.0;
         for k in 0..self.len() {
             if self.state[k] != BondState::Intact {
                 continue;
             }
             let (a, b) = (self.a[k] as usize, self.b[k] as usize);
-            let (ca, cb, fa, fb) = (el.c[a], el.c[b], el.f[a], el.f[b]);
-            let t = fa * self.edge[k];
+            let (fa, fb) = (el.f[a], el.f[b]);
+            let e = self.edge[k];
+            let t = fa * e;
             let s = t / t.norm(); // unit tangent; the outward normal of a is n = (s.y, −s.x)
             let (kn, ks) = (self.kn[k], self.ks[k]);
-            let (mut fc_a, mut g_a, mut g_b) = (
-                Vec2::zeros(),
-                crate::math::Mat2::zeros(),
-                crate::math::Mat2::zeros(),
-            );
-            for q in 0..2 {
-                let (ra, rb) = (self.arm_a[k][q], self.arm_b[k][q]);
-                let g = (cb + fb * rb) - (ca + fa * ra);
-                let ds = g.dot(&s);
-                let dn = g.x * s.y - g.y * s.x;
-                // Force on a: towards b. On b: the opposite.
-                let f = Vec2::new(
-                    kn * dn * s.y + ks * ds * s.x,
-                    -kn * dn * s.x + ks * ds * s.y,
+            let (ra, rb) = (self.arm_a[k], self.arm_b[k]);
+            let gm = (el.c[b] + fb * rb) - (el.c[a] + fa * ra);
+            let d = (fb - fa) * e;
+            // K x for the per-point stiffness K = kn n nᵀ + ks s sᵀ.
+            let kx = |x: &Vec2| -> (Vec2, Real) {
+                let xs = x.dot(&s);
+                let xn = x.x * s.y - x.y * s.x;
+                let kx = Vec2::new(
+                    kn * xn * s.y + ks * xs * s.x,
+                    -kn * xn * s.x + ks * xs * s.y,
                 );
-                energy += 0.5 * (kn * dn * dn + ks * ds * ds);
-                fc_a += f;
-                g_a += outer(&f, &ra);
-                g_b -= outer(&f, &rb);
+                (kx, kn * xn * xn + ks * xs * xs)
+            };
+            let (kg, eg) = kx(&gm);
+            let (kd, ed) = kx(&d);
+            if ENERGY {
+                energy += eg + ed / 12.0;
             }
-            el.force[a] += fc_a;
-            el.force[b] -= fc_a;
-            el.gforce[a] += g_a;
-            el.gforce[b] += g_b;
+            let f = kg * 2.0; // force on a, towards b; on b the opposite
+            let spread = outer(&kd, &e) * (1.0 / 6.0);
+            el.force[a] += f;
+            el.force[b] -= f;
+            el.gforce[a] += outer(&f, &ra) + spread;
+            el.gforce[b] -= outer(&f, &rb) + spread;
         }
         energy
     }

@@ -71,20 +71,26 @@ pub(crate) struct StepPowers {
 }
 
 impl Ledger {
-    /// Books step n.
-    pub fn book(&mut self, dt: Real, p: StepPowers) {
+    /// Books step n. Work and dissipation accumulate every step; the energies (`p.kinetic`,
+    /// `p.stored`) are read and the balance checked only when `full` is true.
+    pub fn book(&mut self, dt: Real, p: StepPowers, full: bool) {
         let h = 0.5 * dt;
         self.work += h * p.ext_before;
         self.damping -= h * p.damp_before;
-        self.now = Energies {
-            kinetic: p.kinetic,
-            elastic_elements: p.stored.0,
-            elastic_bonds: p.stored.1,
-            external_work: self.work,
-            damping: self.damping,
-        };
+        if full {
+            self.now = Energies {
+                kinetic: p.kinetic,
+                elastic_elements: p.stored.0,
+                elastic_bonds: p.stored.1,
+                external_work: self.work,
+                damping: self.damping,
+            };
+        }
         self.work += h * p.ext_after;
         self.damping -= h * p.damp_after;
+        if !full {
+            return;
+        }
         let e = self.now;
         let initial = *self.initial.get_or_insert(e.balance());
         self.scale = self

@@ -46,6 +46,9 @@ pub struct IntegratorParams {
     /// Divergence test: the run is reported diverged when the mechanical energy exceeds this
     /// multiple of the energy put in (initial energy plus external work), − (default: 10).
     pub divergence_growth: Real,
+    /// Steps between energy evaluations and health checks (default: 10). The ledger stays exact:
+    /// work and dissipation accumulate every step; stored and kinetic energy are state functions.
+    pub energy_interval: u64,
 }
 
 impl Default for IntegratorParams {
@@ -56,6 +59,7 @@ impl Default for IntegratorParams {
             damping: Damping::None,
             time_step: None,
             divergence_growth: 10.0,
+            energy_interval: 10,
         }
     }
 }
@@ -82,6 +86,13 @@ impl IntegratorParams {
             |v| v > 1.0,
             "a factor > 1",
         )?;
+        if self.energy_interval == 0 {
+            return Err(crate::scene::InvalidField {
+                field: "energy_interval".into(),
+                value: 0.0,
+                expected: "a step count >= 1",
+            });
+        }
         if let Some(dt) = self.time_step {
             check("time_step", dt, |v| v > 0.0, "a positive time step in s")?;
         }

@@ -60,7 +60,9 @@ pub fn ddot(a: &Mat2, b: &Mat2) -> Real {
 pub fn polar(f: &Mat2) -> (Real, Real, Mat2) {
     let a = f.m11 + f.m22;
     let b = f.m21 - f.m12;
-    let r = a.hypot(b);
+    // sqrt of the sum of squares, not hypot: hypot's overflow care costs more than the whole
+    // rest of the decomposition, and |F| is of order 1 here.
+    let r = (a * a + b * b).sqrt();
     let (c, s) = if r > 0.0 { (a / r, b / r) } else { (1.0, 0.0) };
     // U = Rᵀ F, symmetrised against round-off.
     let u11 = c * f.m11 + s * f.m21;

@@ -185,7 +185,7 @@ impl System {
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
         let pe_bonds =
-            self.bonds.accumulate_forces(el) + self.boundary.accumulate_ground_forces(el);
+            self.bonds.accumulate_forces::<true>(el) + self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
         (internal_forces(el, &self.material), pe_bonds)
     }
@@ -193,10 +193,15 @@ impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`.
     pub fn step(&mut self) -> Result<(), Halt> {
         let dt = self.time_step();
+        let full = self.steps % self.integrator.energy_interval.max(1) == 0;
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
-        let mut pe_bonds = self.bonds.accumulate_forces(el);
+        let mut pe_bonds = if full {
+            self.bonds.accumulate_forces::<true>(el)
+        } else {
+            self.bonds.accumulate_forces::<false>(el)
+        };
         pe_bonds += self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
         let ext_before = self.boundary.load_power(el, self.load_scale);
@@ -222,7 +227,9 @@ impl System {
                 tr + two_mu * eps.m22,
             );
             let area = el.area[i];
-            pe_el += 0.5 * area * ddot(&sigma, &eps);
+            if full {
+                pe_el += 0.5 * area * ddot(&sigma, &eps);
+            }
             el.rotation[i] = Vec2::new(cs, sn);
             el.strain[i] = eps;
             el.stress[i] = sigma;
@@ -231,11 +238,15 @@ impl System {
             let g = el.gforce[i] - rot(Vec2::new(cs, sn)) * sigma * area;
             let (v0, fd0) = (el.v[i], el.fdot[i]);
             let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
+            let inv_m = 1.0 / m;
             let (mut v1, mut fd1) = match damping {
-                Damping::None => (v0 + fc * (dt / m), fd0 + g * jinv * dt),
+                Damping::None => (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt),
                 Damping::MassProportional { alpha } => {
                     let (a, b) = (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
-                    ((v0 * a + fc * (dt / m)) * b, (fd0 * a + g * jinv * dt) * b)
+                    (
+                        (v0 * a + fc * (dt * inv_m)) * b,
+                        (fd0 * a + g * jinv * dt) * b,
+                    )
                 }
                 Damping::Local { alpha } => {
                     let fc =
@@ -246,7 +257,7 @@ impl System {
                         local_damp(g.m21, fd0.m21, alpha),
                         local_damp(g.m22, fd0.m22, alpha),
                     );
-                    (v0 + fc * (dt / m), fd0 + g * jinv * dt)
+                    (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt)
                 }
             };
             let fix = el.fixity[i];
@@ -267,7 +278,9 @@ impl System {
                 damp_before += v0.dot(&dc) + ddot(&fd0, &dg);
                 damp_after += v1.dot(&dc) + ddot(&fd1, &dg);
             }
-            kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
+            if full {
+                kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
+            }
             el.v[i] = v1;
             el.fdot[i] = fd1;
             el.c[i] += v1 * dt;
@@ -284,13 +297,42 @@ impl System {
                 damp_before,
                 damp_after,
             },
+            full,
         );
         self.time += dt;
         self.steps += 1;
-        self.check_health(degenerate)
+        if full {
+            self.check_health()?;
+        }
+        match degenerate {
+            Some((element, det)) => Err(self.classify_degenerate(element, det)),
+            None => Ok(()),
+        }
     }
 
-    fn check_health(&self, degenerate: Option<(u32, Real)>) -> Result<(), Halt> {
+    /// An inverted element is the paper's degenerate stop, unless the whole solution is blowing up:
+    /// the energies are evaluated now, and growth beyond the divergence bound reports divergence.
+    fn classify_degenerate(&mut self, element: u32, det: Real) -> Halt {
+        let step = self.steps;
+        let kinetic: Real = (0..self.elements.len())
+            .map(|i| self.elements.kinetic_energy(i))
+            .sum();
+        let (pe_el, pe_b) = self.compute_forces();
+        let mechanical = kinetic + pe_el + pe_b;
+        let input = self.ledger.initial.unwrap_or(0.0).abs() + self.ledger.work.abs();
+        if !mechanical.is_finite() {
+            Halt::NonFinite { step }
+        } else if input > 0.0 && mechanical > self.integrator.divergence_growth * input {
+            Halt::EnergyGrowth {
+                step,
+                ratio: mechanical / input,
+            }
+        } else {
+            Halt::Degenerate { step, element, det }
+        }
+    }
+
+    fn check_health(&self) -> Result<(), Halt> {
         let e = self.ledger.now;
         let step = self.steps;
         if !(e.kinetic.is_finite() && e.mechanical().is_finite()) {
@@ -302,9 +344,6 @@ impl System {
             if ratio > self.integrator.divergence_growth {
                 return Err(Halt::EnergyGrowth { step, ratio });
             }
-        }
-        if let Some((element, det)) = degenerate {
-            return Err(Halt::Degenerate { step, element, det });
         }
         Ok(())
     }
@@ -366,7 +405,7 @@ impl System {
             }
             el.force.fill(Vec2::zeros());
             el.gforce.fill(Mat2::zeros());
-            self.bonds.accumulate_forces(&mut el);
+            self.bonds.accumulate_forces::<false>(&mut el);
             self.boundary.accumulate_ground_forces(&mut el);
             internal_forces(&mut el, &self.material);
             let mut rq = 0.0;

@@ -333,7 +333,10 @@ fn vibrating_block(integ: IntegratorParams) -> System {
 /// at every one of 20,000 steps.
 #[test]
 fn undamped_vibration_conserves_energy() {
-    let mut sys = vibrating_block(IntegratorParams::default());
+    let mut sys = vibrating_block(IntegratorParams {
+        energy_interval: 1,
+        ..IntegratorParams::default()
+    });
     let mut worst: Real = 0.0;
     let mut e0 = None;
     for _ in 0..20_000 {
