@@ -193,7 +193,7 @@ impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`.
     pub fn step(&mut self) -> Result<(), Halt> {
         let dt = self.time_step();
-        let full = self.steps % self.integrator.energy_interval.max(1) == 0;
+        let full = self.steps.is_multiple_of(self.integrator.energy_interval.max(1));
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
