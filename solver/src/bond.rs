@@ -76,6 +76,8 @@ pub struct Bonds {
     pub ks: Vec<Real>,
     /// State.
     pub state: Vec<BondState>,
+    /// True while every bond has k_n = k_s (kept by [`Bonds::push`]).
+    isotropic: bool,
 }
 
 /// Tractions of a bond at one Gauss point.
@@ -125,6 +127,11 @@ impl Bonds {
         self.kn.push(pb / h * 0.5 * len);
         self.ks.push(pb * shear_ratio / h * 0.5 * len);
         self.state.push(BondState::Intact);
+        self.isotropic = if self.len() == 1 {
+            shear_ratio == 1.0
+        } else {
+            self.isotropic && shear_ratio == 1.0
+        };
     }
 
     /// Number of bonds (intact and broken).
@@ -173,6 +180,16 @@ impl Bonds {
     /// `2 K g_m r_mᵀ + (1/6) K d eᵀ`, and the energy `g_mᵀ K g_m + (1/12) dᵀ K d` — the same numbers
     /// as the two-point sum, with half the arithmetic.
     pub fn accumulate_forces<const ENERGY: bool>(&self, el: &mut Elements) -> Real {
+        if self.isotropic || self.is_empty() {
+            self.accumulate::<ENERGY, true>(el)
+        } else {
+            self.accumulate::<ENERGY, false>(el)
+        }
+    }
+
+    /// The force loop. With `ISOTROPIC` (k_n = k_s for every bond, the default) `K = k I` and the
+    /// current normal is not needed at all.
+    fn accumulate<const ENERGY: bool, const ISOTROPIC: bool>(&self, el: &mut Elements) -> Real {
         let mut energy = 0.0;
         for k in 0..self.len() {
             if self.state[k] != BondState::Intact {
@@ -181,27 +198,35 @@ impl Bonds {
             let (a, b) = (self.a[k] as usize, self.b[k] as usize);
             let (fa, fb) = (el.f[a], el.f[b]);
             let e = self.edge[k];
-            let t = fa * e;
-            let s = t / t.norm(); // unit tangent; the outward normal of a is n = (s.y, −s.x)
             let (kn, ks) = (self.kn[k], self.ks[k]);
             let (ra, rb) = (self.arm_a[k], self.arm_b[k]);
             let gm = (el.c[b] + fb * rb) - (el.c[a] + fa * ra);
             let d = (fb - fa) * e;
-            // K x for the per-point stiffness K = kn n nᵀ + ks s sᵀ.
-            let kx = |x: &Vec2| -> (Vec2, Real) {
-                let xs = x.dot(&s);
-                let xn = x.x * s.y - x.y * s.x;
-                let kx = Vec2::new(
-                    kn * xn * s.y + ks * xs * s.x,
-                    -kn * xn * s.x + ks * xs * s.y,
-                );
-                (kx, kn * xn * xn + ks * xs * xs)
+            let (kg, kd) = if ISOTROPIC {
+                if ENERGY {
+                    energy += kn * (gm.norm_squared() + d.norm_squared() / 12.0);
+                }
+                (gm * kn, d * kn)
+            } else {
+                let t = fa * e;
+                let s = t / t.norm(); // unit tangent; the outward normal of a is n = (s.y, −s.x)
+                // K x for the per-point stiffness K = kn n nᵀ + ks s sᵀ.
+                let kx = |x: &Vec2| -> (Vec2, Real) {
+                    let xs = x.dot(&s);
+                    let xn = x.x * s.y - x.y * s.x;
+                    let kx = Vec2::new(
+                        kn * xn * s.y + ks * xs * s.x,
+                        -kn * xn * s.x + ks * xs * s.y,
+                    );
+                    (kx, kn * xn * xn + ks * xs * xs)
+                };
+                let (kg, eg) = kx(&gm);
+                let (kd, ed) = kx(&d);
+                if ENERGY {
+                    energy += eg + ed / 12.0;
+                }
+                (kg, kd)
             };
-            let (kg, eg) = kx(&gm);
-            let (kd, ed) = kx(&d);
-            if ENERGY {
-                energy += eg + ed / 12.0;
-            }
             let f = kg * 2.0; // force on a, towards b; on b the opposite
             let spread = outer(&kd, &e) * (1.0 / 6.0);
             el.force[a] += f;

@@ -58,6 +58,8 @@ pub struct Elements {
     pub size: Vec<Real>,
     /// Inertial mass m = s ρ A (s the mass-scaling factor), kg.
     pub mass: Vec<Real>,
+    /// 1/m, 1/kg.
+    pub inv_mass: Vec<Real>,
     /// Inertial second moment J = s ρ ∫ (X−X_c)(X−X_c)ᵀ dA, kg·m².
     pub inertia: Vec<Mat2>,
     /// J⁻¹, 1/(kg·m²).
@@ -116,6 +118,7 @@ impl Elements {
         self.area.push(props.area);
         self.size.push(props.area.sqrt());
         self.mass.push(rho_inertial * props.area);
+        self.inv_mass.push(1.0 / (rho_inertial * props.area));
         let j = props.second_moment * rho_inertial;
         self.inertia.push(j);
         self.inertia_inv

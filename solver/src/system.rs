@@ -193,7 +193,9 @@ impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`.
     pub fn step(&mut self) -> Result<(), Halt> {
         let dt = self.time_step();
-        let full = self.steps.is_multiple_of(self.integrator.energy_interval.max(1));
+        let full = self
+            .steps
+            .is_multiple_of(self.integrator.energy_interval.max(1));
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
@@ -238,7 +240,7 @@ impl System {
             let g = el.gforce[i] - rot(Vec2::new(cs, sn)) * sigma * area;
             let (v0, fd0) = (el.v[i], el.fdot[i]);
             let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
-            let inv_m = 1.0 / m;
+            let inv_m = el.inv_mass[i];
             let (mut v1, mut fd1) = match damping {
                 Damping::None => (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt),
                 Damping::MassProportional { alpha } => {
