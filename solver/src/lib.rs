@@ -18,6 +18,7 @@ pub mod integrator;
 pub mod material;
 pub mod math;
 pub mod mesh;
+pub mod observer;
 pub mod scene;
 pub mod status;
 pub mod system;
