@@ -163,6 +163,12 @@ impl Elements {
         self.v[i] + self.fdot[i] * (x_ref - self.ref_centroid[i])
     }
 
+    /// Velocity of the material point at lever arm `arm = X − X_c` of element `i`.
+    #[inline(always)]
+    pub fn velocity_at_arm(&self, i: usize, arm: &Vec2) -> Vec2 {
+        self.v[i] + self.fdot[i] * arm
+    }
+
     /// Current polygon of element `i`.
     pub fn current_polygon(&self, i: usize) -> Vec<Vec2> {
         self.ref_polygon(i)

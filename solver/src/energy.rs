@@ -25,17 +25,23 @@ pub struct Energies {
     pub external_work: Real,
     /// Energy removed by damping.
     pub damping: Real,
+    /// Energy stored in contact penalty springs (normal and tangential).
+    pub contact: Real,
+    /// Energy dissipated in contact (friction), derived from the contact work:
+    /// `W_indenter − W_contact→elements − contact`. Must be ≥ 0 up to the contact law's numerical
+    /// error; a negative value means the contact discretisation created energy.
+    pub friction: Real,
 }
 
 impl Energies {
-    /// Kinetic plus stored energy.
+    /// Kinetic plus stored energy of the elements and bonds.
     pub fn mechanical(&self) -> Real {
         self.kinetic + self.elastic_elements + self.elastic_bonds
     }
 
-    /// The balance `KE + PE + D − W`, constant in exact arithmetic and time.
+    /// The balance `KE + PE + contact + D + friction − W`, constant in exact arithmetic and time.
     pub fn balance(&self) -> Real {
-        self.mechanical() + self.damping - self.external_work
+        self.mechanical() + self.contact + self.damping + self.friction - self.external_work
     }
 }
 
@@ -47,6 +53,9 @@ pub(crate) struct Ledger {
     /// Work and dissipation booked so far (including the after-kick half of the last step).
     pub work: Real,
     pub damping: Real,
+    /// Work of contact forces on the elements, and of the indenter on the contact springs.
+    pub contact_work: Real,
+    pub indenter_work: Real,
     /// Balance at the first step.
     pub initial: Option<Real>,
     /// Largest magnitude seen, for relative balance errors.
@@ -68,6 +77,13 @@ pub(crate) struct StepPowers {
     /// Damping forces: `v_{n−½}·d_n` and `v_{n+½}·d_n` (negative when dissipating).
     pub damp_before: Real,
     pub damp_after: Real,
+    /// Contact forces on the elements: `v_{n−½}·f_c` and `v_{n+½}·f_c`.
+    pub contact_before: Real,
+    pub contact_after: Real,
+    /// Power of the indenter on the contact springs (its reaction times its speed).
+    pub indenter: Real,
+    /// Energy stored in contact springs at x_n.
+    pub contact_stored: Real,
 }
 
 impl Ledger {
@@ -77,17 +93,23 @@ impl Ledger {
         let h = 0.5 * dt;
         self.work += h * p.ext_before;
         self.damping -= h * p.damp_before;
+        self.contact_work += h * p.contact_before;
+        self.indenter_work += h * p.indenter;
         if full {
             self.now = Energies {
                 kinetic: p.kinetic,
                 elastic_elements: p.stored.0,
                 elastic_bonds: p.stored.1,
-                external_work: self.work,
+                external_work: self.work + self.indenter_work,
                 damping: self.damping,
+                contact: p.contact_stored,
+                friction: self.indenter_work - self.contact_work - p.contact_stored,
             };
         }
         self.work += h * p.ext_after;
         self.damping -= h * p.damp_after;
+        self.contact_work += h * p.contact_after;
+        self.indenter_work += h * p.indenter;
         if !full {
             return;
         }

@@ -11,6 +11,7 @@
 
 pub mod bond;
 pub mod boundary;
+pub mod contact;
 pub mod element;
 pub mod energy;
 pub mod geometry;

@@ -2,6 +2,7 @@
 
 use crate::bond::{BondParams, Bonds};
 use crate::boundary::{Boundary, Support};
+use crate::contact::{ContactParams, Contacts, Indenter};
 use crate::element::{Elements, FIX_X, FIX_Y, rot};
 use crate::energy::{Energies, Ledger, StepPowers};
 use crate::integrator::{Damping, IntegratorParams, local_damp};
@@ -30,6 +31,11 @@ pub struct System {
     pub bond_params: BondParams,
     /// Integration parameters.
     pub integrator: IntegratorParams,
+    /// Contact (none: elements interact through bonds only).
+    pub contacts: Option<Contacts>,
+    /// Gravity, m/s² (default: zero; the indentation scene has none — MPa contact stresses dwarf
+    /// the weight of a 60 m layer's top metres).
+    pub gravity: Vec2,
     /// Factor on the dead loads (1 by default; a caller may ramp it).
     pub load_scale: Real,
     /// Time, s.
@@ -64,6 +70,8 @@ impl System {
             material,
             bond_params,
             integrator,
+            contacts: None,
+            gravity: Vec2::zeros(),
             load_scale: 1.0,
             time: 0.0,
             steps: 0,
@@ -71,6 +79,11 @@ impl System {
             omega_max: None,
             ledger: Ledger::default(),
         }
+    }
+
+    /// Switches contact on, with an optional rigid indenter.
+    pub fn enable_contact(&mut self, params: ContactParams, indenter: Option<Indenter>) {
+        self.contacts = Some(Contacts::new(params, &self.elements, &self.bonds, indenter));
     }
 
     /// Bond penalty p_b, Pa.
@@ -206,7 +219,16 @@ impl System {
         };
         pe_bonds += self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
-        let ext_before = self.boundary.load_power(el, self.load_scale);
+        let ext_before = self.boundary.load_power(el, self.load_scale)
+            + apply_gravity(el, &self.gravity, self.integrator.mass_scaling);
+        let (mut contact_stored, mut contact_before, mut indenter_power) = (0.0, 0.0, 0.0);
+        if let Some(c) = self.contacts.as_mut() {
+            contact_stored = c.accumulate_forces(el, &self.bonds, dt);
+            contact_before = c.power_on_elements(el);
+            if let Some(ind) = c.indenter {
+                indenter_power = c.indenter_force.y * ind.velocity;
+            }
+        }
 
         let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
         let damping = self.integrator.damping;
@@ -288,7 +310,16 @@ impl System {
             el.c[i] += v1 * dt;
             el.f[i] += fd1 * dt;
         }
-        let ext_after = self.boundary.load_power(&self.elements, self.load_scale);
+        let el = &self.elements;
+        let ext_after = self.boundary.load_power(el, self.load_scale)
+            + gravity_power(el, &self.gravity, self.integrator.mass_scaling);
+        let mut contact_after = 0.0;
+        if let Some(c) = self.contacts.as_mut() {
+            contact_after = c.power_on_elements(el);
+            if let Some(ind) = c.indenter.as_mut() {
+                ind.bottom -= ind.velocity * dt;
+            }
+        }
         self.ledger.book(
             dt,
             StepPowers {
@@ -298,6 +329,10 @@ impl System {
                 ext_after,
                 damp_before,
                 damp_after,
+                contact_before,
+                contact_after,
+                indenter: indenter_power,
+                contact_stored,
             },
             full,
         );
@@ -454,4 +489,26 @@ pub fn damping_step_factor(damping: &Damping) -> Real {
         Damping::Local { alpha } => 1.0 / (1.0 + alpha).sqrt(),
         Damping::None | Damping::MassProportional { .. } => 1.0,
     }
+}
+
+/// Adds gravity `m g` to the forces (physical mass: inertia scaling does not change weight) and
+/// returns its power at the current velocities, W/m.
+fn apply_gravity(el: &mut Elements, g: &Vec2, mass_scaling: Real) -> Real {
+    if g.x == 0.0 && g.y == 0.0 {
+        return 0.0;
+    }
+    for i in 0..el.len() {
+        el.force[i] += g * (el.mass[i] / mass_scaling);
+    }
+    gravity_power(el, g, mass_scaling)
+}
+
+/// Power of gravity at the current velocities, W/m.
+fn gravity_power(el: &Elements, g: &Vec2, mass_scaling: Real) -> Real {
+    if g.x == 0.0 && g.y == 0.0 {
+        return 0.0;
+    }
+    (0..el.len())
+        .map(|i| (g * (el.mass[i] / mass_scaling)).dot(&el.v[i]))
+        .sum()
 }
