@@ -59,6 +59,9 @@ pub struct Boundary {
     pub ground: Vec<GroundBond>,
     /// Dead loads.
     pub loads: Vec<PointLoad>,
+    /// Reactions of the supports at the last force evaluation (force on the ground from the
+    /// elements, N/m): `[fixed, roller]`.
+    pub reactions: [Vec2; 2],
 }
 
 impl Boundary {
@@ -98,22 +101,25 @@ impl Boundary {
     }
 
     /// Adds ground-bond forces to the elements and returns their stored energy, J/m.
-    pub fn accumulate_ground_forces(&self, el: &mut Elements) -> Real {
+    pub fn accumulate_ground_forces(&mut self, el: &mut Elements) -> Real {
         let mut energy = 0.0;
+        let mut reactions = [Vec2::zeros(); 2];
         for gb in &self.ground {
             let i = gb.element as usize;
             for q in 0..2 {
                 let x = el.c[i] + el.f[i] * gb.arms[q];
                 let d = gb.points[q] - x;
-                let f = match gb.support {
-                    Support::Fixed => d * gb.k,
-                    Support::Roller { normal } => normal * (gb.k * d.dot(&normal)),
+                let (f, group) = match gb.support {
+                    Support::Fixed => (d * gb.k, 0),
+                    Support::Roller { normal } => (normal * (gb.k * d.dot(&normal)), 1),
                 };
+                reactions[group] -= f;
                 energy += 0.5 * f.dot(&d);
                 el.force[i] += f;
                 el.gforce[i] += outer(&f, &gb.arms[q]);
             }
         }
+        self.reactions = reactions;
         energy
     }
 

@@ -5,8 +5,10 @@
 //! hanging vertices of a 2:1 quadtree — are bit-identical and edges can be matched exactly.
 
 mod block;
+mod quadtree;
 
 pub use block::{graded_rectangles, irregular_hanging, structured_quads, structured_triangles};
+pub use quadtree::{QuadtreeSpec, quadtree_layer};
 
 use crate::math::{Real, Vec2};
 use std::collections::HashMap;
