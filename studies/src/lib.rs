@@ -3,4 +3,5 @@
 //! For now it holds the built-in smoke scene; grids, the parallel runner, polars aggregation, plots
 //! and snapshot-tested reports arrive with the study-harness capability.
 
+pub mod frames;
 pub mod smoke;
