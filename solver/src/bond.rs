@@ -74,6 +74,8 @@ pub struct Bonds {
     pub kn: Vec<Real>,
     /// Shear stiffness per Gauss point, `(p_b,s / h) · L / 2`, N/m².
     pub ks: Vec<Real>,
+    /// Index of the bonded edge in the polygons of a and b (edge k runs from vertex k to k + 1).
+    pub edge_index: Vec<[u16; 2]>,
     /// State.
     pub state: Vec<BondState>,
     /// True while every bond has k_n = k_s (kept by [`Bonds::push`]).
@@ -118,6 +120,16 @@ impl Bonds {
         let n0 = -perp(&edge) / len;
         let h = (xb - xa).dot(&n0);
         let mid = e.p0 + edge * 0.5;
+        let find = |poly: &[Vec2], from: Vec2, to: Vec2| -> u16 {
+            let m = poly.len();
+            (0..m)
+                .find(|&k| poly[k] == from && poly[(k + 1) % m] == to)
+                .unwrap_or(0) as u16
+        };
+        self.edge_index.push([
+            find(elements.ref_polygon(a), e.p0, e.p1),
+            find(elements.ref_polygon(b), e.p1, e.p0),
+        ]);
         self.a.push(e.a);
         self.b.push(e.b);
         self.arm_a.push(mid - xa);

@@ -191,15 +191,20 @@ impl System {
     }
 
     /// Evaluates all forces at the current placement without moving anything: fills the elements'
-    /// force accumulators (internal, bonds, supports, loads) and stresses. Returns the stored
-    /// energies (elements, bonds), J/m.
+    /// force accumulators (internal, bonds, supports, loads, gravity, contact) and stresses. Returns
+    /// the stored energies (elements; bonds and contact springs), J/m.
     pub fn compute_forces(&mut self) -> (Real, Real) {
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
-        let pe_bonds =
+        let mut pe_bonds =
             self.bonds.accumulate_forces::<true>(el) + self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
+        apply_gravity(el, &self.gravity, self.integrator.mass_scaling);
+        if let Some(c) = self.contacts.as_mut() {
+            // No time passes: tangential springs keep their history (zero slip increment).
+            pe_bonds += c.accumulate_forces(el, &self.bonds, 0.0);
+        }
         (internal_forces(el, &self.material), pe_bonds)
     }
 

@@ -1,14 +1,20 @@
-//! Narrow phase: vertex-to-edge contact between convex polygons, and vertices against the rigid
+//! Narrow phase: half-edge-to-face contact between convex polygons, and against the rigid
 //! indenter; the force law of [`super::law`] applied to both bodies' generalised forces.
 //!
-//! A vertex `p` of element A is in contact with element B when it lies inside B's current polygon.
-//! The contact face is the edge of B with the smallest penetration `d = −max_k (p − b_k)·n_k`
-//! (`n_k` outward). The normal `n` is that edge's outward normal: the force on A is along `+n`.
-//! Each vertex carries the tributary length `L = ½ Σ max(0, −n_e·n) |e|` over its two adjacent
-//! edges `e` (outward normals `n_e`): the projection onto the contact face of the half-edges that
-//! face it. A flat face pressed onto a flat face therefore carries its exact length. Every pair is
-//! tested both ways (A's vertices in B and B's in A), each with half weight, so that face-to-face
-//! contact is neither counted twice nor biased to one side.
+//! Only free faces take part: an edge covered by an intact bond is inside a body, not a surface.
+//!
+//! Every free edge of element A is split at its midpoint into two halves. A half presses on a free
+//! face of B that it faces (outward normals opposed) and overlaps when projected onto the face line.
+//! The overlap is an interval of the half; its centre `q` is the contact point, the penetration `d`
+//! is measured there, and the overlap length (projected onto the face) is the tributary length `L`.
+//! Of the faces of B that qualify, the one with the largest overlap is used (then the least
+//! penetrated). So a flat face pressed onto a flat face is integrated exactly (a linear gap over
+//! each half, midpoint rule); a half sliding off the end of a face loses its share continuously;
+//! and a corner at zero depth on a grazing face, which its halves barely overlap, is not mistaken
+//! for the contact. (Vertex-to-edge contact with vertex tributaries was tried first: at corners and
+//! element junctions its forces jump, and an undamped impact then gained 50% energy.) Every pair is
+//! tested both ways with half weight, so face-to-face contact is neither counted twice nor
+//! one-sided. The force on B acts at the material point of B under `q`.
 
 use super::broad::BroadPhase;
 use super::law::{ContactParams, PairState, point_force};
@@ -57,6 +63,26 @@ impl Indenter {
     }
 }
 
+/// A half-edge of element `a` pressing on a face of body `b`.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    a: u32,
+    /// Edge index in a's polygon times 2, plus 0/1 for the half at the edge's start/end.
+    half: u32,
+    b: u32,
+    depth: Real,
+    normal: Vec2,
+    /// Overlap length projected onto the face, m.
+    len: Real,
+    /// Contact point, current placement.
+    point: Vec2,
+    /// Lever arm of the contact point in a's reference placement.
+    arm_a: Vec2,
+}
+
+/// The rigid indenter as a body id in candidates.
+const INDENTER: u32 = u32::MAX;
+
 /// One applied contact force, kept for the energy ledger.
 #[derive(Clone, Copy, Debug)]
 struct Applied {
@@ -85,6 +111,8 @@ pub struct Contacts {
     pub stored_energy: Real,
     /// Bonded neighbours of each element: (other element, bond index).
     neighbours: Vec<Vec<(u32, u32)>>,
+    /// Free-edge mask of each element (bit k: edge k is not covered by an intact bond).
+    free: Vec<u64>,
     shear: HashMap<(u32, u32, u32), Real>,
     pairs: HashMap<(u32, u32), PairState>,
     applied: Vec<Applied>,
@@ -112,6 +140,7 @@ impl Contacts {
             active_points: (0, 0),
             stored_energy: 0.0,
             neighbours: Vec::new(),
+            free: Vec::new(),
             shear: HashMap::new(),
             pairs: HashMap::new(),
             applied: Vec::new(),
@@ -137,18 +166,25 @@ impl Contacts {
             .any(|&(o, k)| o == j && bonds.state[k as usize] == BondState::Intact)
     }
 
-    /// Pairs that must not interact: bonded, or corner neighbours inside intact ice (they share a
-    /// reference vertex and an intact-bonded common neighbour).
-    fn excluded(&self, el: &Elements, bonds: &Bonds, i: u32, j: u32) -> bool {
-        if self.bonded(bonds, i, j) {
-            return true;
-        }
-        let (pi, pj) = (el.ref_polygon(i as usize), el.ref_polygon(j as usize));
-        let share_vertex = pi.iter().any(|a| pj.iter().any(|b| a == b));
-        share_vertex
-            && self.neighbours[i as usize].iter().any(|&(k, bik)| {
-                bonds.state[bik as usize] == BondState::Intact && self.bonded(bonds, k, j)
+    /// Pairs that must not interact: bonded ones, and pairs of which one has no free edge.
+    fn excluded(&self, bonds: &Bonds, i: u32, j: u32) -> bool {
+        self.free[i as usize] == 0 || self.free[j as usize] == 0 || self.bonded(bonds, i, j)
+    }
+
+    fn update_free_edges(&mut self, el: &Elements, bonds: &Bonds) {
+        self.free = (0..el.len())
+            .map(|i| {
+                let m = el.ref_polygon(i).len();
+                if m >= 64 { u64::MAX } else { (1u64 << m) - 1 }
             })
+            .collect();
+        for k in 0..bonds.len() {
+            if bonds.state[k] == BondState::Intact {
+                let [ea, eb] = bonds.edge_index[k];
+                self.free[bonds.a[k] as usize] &= !(1u64 << ea);
+                self.free[bonds.b[k] as usize] &= !(1u64 << eb);
+            }
+        }
     }
 
     /// Detects contacts at the current placement and adds their forces to the elements. Returns the
@@ -156,36 +192,39 @@ impl Contacts {
     pub fn accumulate_forces(&mut self, el: &mut Elements, bonds: &Bonds, dt: Real) -> Real {
         let indenter_bottom = self.indenter.map(|i| i.bottom);
         if self.broad.needs_rebuild(el, indenter_bottom) {
+            self.update_free_edges(el, bonds);
             let ind = self.indenter.map(|i| i.aabb());
             let mut broad = std::mem::take(&mut self.broad);
-            broad.rebuild(el, |i, j| self.excluded(el, bonds, i, j), ind);
+            broad.rebuild(el, |i, j| self.excluded(bonds, i, j), ind);
             self.broad = broad;
         }
         self.applied.clear();
-        let mut new_shear = HashMap::with_capacity(self.shear.len());
-        let mut energy = 0.0;
-        let mut touching: Vec<(u32, u32)> = Vec::new();
-        let mut points_ee = 0;
+        // Detect: every vertex of either element of a candidate pair inside the other.
+        let mut found: Vec<Candidate> = Vec::new();
         for idx in 0..self.broad.pairs.len() {
             let (i, j) = self.broad.pairs[idx];
-            let state = *self.pairs.get(&(i, j)).unwrap_or(&PairState::InTouch);
-            let (c, mu) = self.params.strength(state);
-            let mut any = false;
-            for (a, b) in [(i, j), (j, i)] {
-                let (n, e) = self.element_pair(el, a, b, c, mu, dt, &mut new_shear);
-                any |= n > 0;
-                points_ee += n;
-                energy += e;
-            }
-            if any {
-                touching.push((i, j));
-            }
+            self.detect(el, i, j, &mut found);
+            self.detect(el, j, i, &mut found);
         }
+        // A vertex over the junction of two faces of different elements touches both, each with the
+        // part of its tributary length that lies over it, so the split is continuous.
+        let mut new_shear = HashMap::with_capacity(found.len());
+        let mut energy = 0.0;
+        let mut touching: Vec<(u32, u32)> = Vec::with_capacity(found.len());
+        for c in &found {
+            let pair = (c.a.min(c.b), c.a.max(c.b));
+            let state = self.pairs.get(&pair).copied().unwrap_or(PairState::InTouch);
+            let (cohesion, mu) = self.params.strength(state);
+            energy += self.apply_contact(el, c, cohesion, mu, dt, &mut new_shear);
+            touching.push(pair);
+        }
+        let points_ee = found.len();
         // Pair history: new pairs start in touch; a pair with no contact point has separated.
+        touching.sort_unstable();
+        touching.dedup();
         for p in &touching {
             self.pairs.entry(*p).or_insert(PairState::InTouch);
         }
-        touching.sort_unstable();
         for (p, s) in self.pairs.iter_mut() {
             if touching.binary_search(p).is_err() {
                 *s = PairState::Separated;
@@ -199,73 +238,48 @@ impl Contacts {
         energy
     }
 
-    /// Vertices of `a` inside `b`. Returns (contact points, stored energy).
-    #[allow(clippy::too_many_arguments)]
-    fn element_pair(
+    /// Half-edges of `a` pressing on faces of `b`.
+    fn detect(&self, el: &Elements, a: u32, b: u32, out: &mut Vec<Candidate>) {
+        let (ai, bi) = (a as usize, b as usize);
+        let pb = el.current_polygon(bi);
+        let reach = 0.5 * el.size[ai].min(el.size[bi]);
+        half_edge_contacts(el, a, self.free[ai], b, &pb, self.free[bi], reach, out);
+    }
+
+    /// Applies the force of one element–element contact; returns its stored energy.
+    fn apply_contact(
         &mut self,
         el: &mut Elements,
-        a: u32,
-        b: u32,
+        c: &Candidate,
         cohesion: Real,
         mu: Real,
         dt: Real,
         new_shear: &mut HashMap<(u32, u32, u32), Real>,
-    ) -> (usize, Real) {
-        let (ai, bi) = (a as usize, b as usize);
-        let pa = el.current_polygon(ai);
-        let pb = el.current_polygon(bi);
-        let nb = pb.len();
-        let normals: Vec<Vec2> = (0..nb)
-            .map(|k| {
-                let e = pb[(k + 1) % nb] - pb[k];
-                -perp(&e) / e.norm()
-            })
-            .collect();
+    ) -> Real {
+        let (ai, bi) = (c.a as usize, c.b as usize);
         let h = 0.5 * (el.size[ai] + el.size[bi]);
-        let (kn_face, ks_face) = (
-            self.params.normal_stiffness / h,
-            self.params.shear_stiffness / h,
+        // Half weight: every pair is tested both ways.
+        let w = 0.5 * c.len;
+        let (kn, ks) = (
+            self.params.normal_stiffness / h * w,
+            self.params.shear_stiffness / h * w,
         );
-        let mut count = 0;
-        let mut energy = 0.0;
-        for (v, p) in pa.iter().enumerate() {
-            let mut best = (Real::NEG_INFINITY, 0usize);
-            for k in 0..nb {
-                let s = (p - pb[k]).dot(&normals[k]);
-                if s > best.0 {
-                    best = (s, k);
-                }
-            }
-            let depth = -best.0;
-            if depth <= 0.0 {
-                continue;
-            }
-            let n = normals[best.1];
-            let trib = tributary(&pa, v, &n);
-            if trib <= 0.0 {
-                continue;
-            }
-            let w = 0.5 * trib;
-            let t = perp(&n);
-            // Material points: A's vertex, and the point of B under it.
-            let arm_a = el.ref_polygon(ai)[v] - el.ref_centroid[ai];
-            let arm_b = el.f[bi]
-                .try_inverse()
-                .unwrap_or_else(crate::math::Mat2::identity)
-                * (p - el.c[bi]);
-            let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
-            let key = (a, b, v as u32);
-            let old = self.shear.get(&key).copied().unwrap_or(0.0);
-            let (kn, ks) = (kn_face * w, ks_face * w);
-            let (fn_, fs) = point_force(kn, ks, depth, old, rel.dot(&t) * dt, cohesion * w, mu);
-            new_shear.insert(key, fs);
-            energy += 0.5 * fn_ * depth + if ks > 0.0 { 0.5 * fs * fs / ks } else { 0.0 };
-            let f = n * fn_ + t * fs;
-            self.apply(el, a, arm_a, f);
-            self.apply(el, b, arm_b, -f);
-            count += 1;
-        }
-        (count, energy)
+        let (n, t) = (c.normal, perp(&c.normal));
+        // Material points: A's contact point, and the point of B under it.
+        let arm_a = c.arm_a;
+        let arm_b = el.f[bi]
+            .try_inverse()
+            .unwrap_or_else(crate::math::Mat2::identity)
+            * (c.point - el.c[bi]);
+        let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
+        let key = (c.a, c.half, c.b);
+        let old = self.shear.get(&key).copied().unwrap_or(0.0);
+        let (fn_, fs) = point_force(kn, ks, c.depth, old, rel.dot(&t) * dt, cohesion * w, mu);
+        new_shear.insert(key, fs);
+        let f = n * fn_ + t * fs;
+        self.apply(el, c.a, arm_a, f);
+        self.apply(el, c.b, arm_b, -f);
+        0.5 * fn_ * c.depth + if ks > 0.0 { 0.5 * fs * fs / ks } else { 0.0 }
     }
 
     fn apply(&mut self, el: &mut Elements, element: u32, arm: Vec2, force: Vec2) {
@@ -286,46 +300,39 @@ impl Contacts {
         let Some(ind) = self.indenter else {
             return (0, 0.0);
         };
-        let (b, y0, y1) = (ind.half_width, ind.bottom, ind.bottom + ind.height);
-        let mut count = 0;
-        let mut energy = 0.0;
-        let mut total = Vec2::zeros();
+        let outline = ind.outline();
+        let mut found = Vec::new();
         let candidates = std::mem::take(&mut self.broad.near_indenter);
         for &e in &candidates {
             let i = e as usize;
-            let poly = el.current_polygon(i);
-            for (v, p) in poly.iter().enumerate() {
-                let (d_bottom, d_side, d_top) = (p.y - y0, b - p.x, y1 - p.y);
-                if d_bottom <= 0.0 || d_side < 0.0 || d_top <= 0.0 {
-                    continue;
-                }
-                let (depth, n) = if d_bottom <= d_side && d_bottom <= d_top {
-                    (d_bottom, Vec2::new(0.0, -1.0))
-                } else if d_side <= d_top {
-                    (d_side, Vec2::new(1.0, 0.0))
-                } else {
-                    (d_top, Vec2::new(0.0, 1.0))
-                };
-                let mut trib = tributary(&poly, v, &n);
-                if n.y < 0.0 {
-                    trib = tributary_under_face(&poly, v, &n, b);
-                }
-                if trib <= 0.0 {
-                    continue;
-                }
-                let kn = ind.stiffness / el.size[i] * trib;
-                let fn_ = kn * depth;
-                energy += 0.5 * fn_ * depth;
-                let f = n * fn_;
-                let arm = el.ref_polygon(i)[v] - el.ref_centroid[i];
-                self.apply(el, e, arm, f);
-                total -= f;
-                if n.y < 0.0 {
-                    self.contact_length = self.contact_length.max(p.x.min(b));
-                }
-                count += 1;
+            let reach = 0.5 * el.size[i];
+            // Faces: bottom, side, top; the left side is the symmetry line.
+            half_edge_contacts(
+                el,
+                e,
+                self.free[i],
+                INDENTER,
+                &outline,
+                0b0111,
+                reach,
+                &mut found,
+            );
+        }
+        let mut energy = 0.0;
+        let mut total = Vec2::zeros();
+        for c in &found {
+            let i = c.a as usize;
+            let kn = ind.stiffness / el.size[i] * c.len;
+            let fn_ = kn * c.depth;
+            energy += 0.5 * fn_ * c.depth;
+            let f = c.normal * fn_;
+            self.apply(el, c.a, c.arm_a, f);
+            total -= f;
+            if c.normal.y < 0.0 {
+                self.contact_length = self.contact_length.max(c.point.x.min(ind.half_width));
             }
         }
+        let count = found.len();
         self.broad.near_indenter = candidates;
         self.indenter_force = total;
         (count, energy)
@@ -345,46 +352,77 @@ impl Contacts {
     }
 }
 
-/// Tributary length of vertex `v` of polygon `p` against a face with normal `n` (outward of the
-/// other body, so the facing edges of `p` have outward normals opposite to `n`).
-fn tributary(p: &[Vec2], v: usize, n: &Vec2) -> Real {
-    let m = p.len();
-    let (prev, next) = (p[(v + m - 1) % m], p[(v + 1) % m]);
-    let mut l = 0.0;
-    for e in [p[v] - prev, next - p[v]] {
-        // Outward normal times length of an edge of a CCW polygon: (e.y, −e.x).
-        let nl = Vec2::new(e.y, -e.x);
-        l += (-nl.dot(n)).max(0.0);
-    }
-    0.5 * l
-}
-
-/// As [`tributary`], with the half-edges clipped to `x ≤ b` (the extent of the indenter face).
-fn tributary_under_face(p: &[Vec2], v: usize, n: &Vec2, b: Real) -> Real {
-    let m = p.len();
-    let pv = p[v];
-    let mut l = 0.0;
-    for other in [p[(v + m - 1) % m], p[(v + 1) % m]] {
-        let e = if other == p[(v + 1) % m] {
-            other - pv
-        } else {
-            pv - other
-        };
-        let nl = Vec2::new(e.y, -e.x);
-        let facing = (-nl.dot(n)).max(0.0);
-        if facing == 0.0 {
+/// Half-edges of element `a` (free mask `free_a`) pressing on the faces of the convex polygon
+/// `pb` (current placement, CCW; free mask `free_b`) of body `b`, penetrating at most `reach`.
+#[allow(clippy::too_many_arguments)]
+fn half_edge_contacts(
+    el: &Elements,
+    a: u32,
+    free_a: u64,
+    b: u32,
+    pb: &[Vec2],
+    free_b: u64,
+    reach: Real,
+    out: &mut Vec<Candidate>,
+) {
+    let ai = a as usize;
+    let (xa, pr) = (el.ref_centroid[ai], el.ref_polygon(ai));
+    let na = pr.len();
+    let nb = pb.len();
+    let faces: Vec<(Vec2, Vec2, Real)> = (0..nb)
+        .map(|k| {
+            let e = pb[(k + 1) % nb] - pb[k];
+            let len = e.norm();
+            (e / len, -perp(&e) / len, len)
+        })
+        .collect();
+    for e in 0..na {
+        if free_a & (1 << e) == 0 {
             continue;
         }
-        // The half-edge from the vertex to the edge midpoint, clipped at x = b.
-        let mid = 0.5 * (pv + other);
-        let frac = if mid.x <= b {
-            1.0
-        } else if pv.x >= b {
-            0.0
-        } else {
-            (b - pv.x) / (mid.x - pv.x)
-        };
-        l += facing * frac;
+        let (r0, r1) = (pr[e], pr[(e + 1) % na]);
+        let (p0, p1) = (el.place(ai, &r0), el.place(ai, &r1));
+        let ne = Vec2::new(p1.y - p0.y, p0.x - p1.x); // outward normal × length
+        let (pm, rm) = (0.5 * (p0 + p1), 0.5 * (r0 + r1));
+        for (half, (pv, rv)) in [(p0, r0), (p1, r1)].into_iter().enumerate() {
+            let mut best: Option<Candidate> = None;
+            for (k, &(u, n, len)) in faces.iter().enumerate() {
+                if free_b & (1 << k) == 0 || ne.dot(&n) >= 0.0 {
+                    continue;
+                }
+                // The half X(τ) = pv + τ (pm − pv), τ ∈ [0, 1], projected on the face: s(τ).
+                let (s0, s1) = ((pv - pb[k]).dot(&u), (pm - pb[k]).dot(&u));
+                let ds = s1 - s0;
+                if ds.abs() <= 1e-12 * len {
+                    continue;
+                }
+                let (ta, tb) = (-s0 / ds, (len - s0) / ds);
+                let (lo, hi) = (ta.min(tb).max(0.0), ta.max(tb).min(1.0));
+                if hi <= lo {
+                    continue;
+                }
+                let overlap = ds.abs() * (hi - lo);
+                let tc = 0.5 * (lo + hi);
+                let q = pv + (pm - pv) * tc;
+                let depth = -(q - pb[k]).dot(&n);
+                if depth <= 0.0 || depth > reach {
+                    continue;
+                }
+                if best.is_some_and(|c| c.len > overlap || (c.len == overlap && c.depth <= depth)) {
+                    continue;
+                }
+                best = Some(Candidate {
+                    a,
+                    half: 2 * e as u32 + half as u32,
+                    b,
+                    depth,
+                    normal: n,
+                    len: overlap,
+                    point: q,
+                    arm_a: rv + (rm - rv) * tc - xa,
+                });
+            }
+            out.extend(best);
+        }
     }
-    0.5 * l
 }
