@@ -21,6 +21,7 @@ pub mod math;
 pub mod mesh;
 pub mod observer;
 pub mod scene;
+pub mod simulation;
 pub mod status;
 pub mod system;
 
@@ -31,5 +32,7 @@ pub use energy::Energies;
 pub use integrator::{Damping, IntegratorParams};
 pub use material::Elastic;
 pub use mesh::Mesh;
+pub use scene::Scene;
+pub use simulation::{Outcome, Simulation};
 pub use status::{Halt, Status};
 pub use system::System;

@@ -36,3 +36,54 @@ impl Frame {
         self.polygons.is_empty()
     }
 }
+
+/// One row of a case's history, written every output interval.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct HistoryRow {
+    /// Time since first contact, s.
+    pub time: Real,
+    /// Indenter penetration, m.
+    pub penetration: Real,
+    /// Vertical force of the layer on the indenter, N/m (positive in compression).
+    pub force: Real,
+    /// Average contact pressure `force / (B/2)`, Pa.
+    pub pressure: Real,
+    /// Contact length under the indenter (largest x in contact), m.
+    pub contact_length: Real,
+    /// Bonds broken so far.
+    pub bonds_broken: u64,
+    /// Element splits so far.
+    pub splits: u64,
+    /// Fragments (connected clusters of intact bonds).
+    pub fragments: u64,
+    /// Kinetic energy, J/m.
+    pub kinetic: Real,
+    /// Elastic energy of elements and bonds, J/m.
+    pub elastic: Real,
+    /// Energy stored in contact springs, J/m.
+    pub contact: Real,
+    /// Work of the indenter and loads, J/m.
+    pub external_work: Real,
+    /// Energy removed by damping, J/m.
+    pub damping: Real,
+    /// Energy dissipated in contact, J/m.
+    pub friction: Real,
+    /// Relative energy-balance error.
+    pub balance_error: Real,
+}
+
+/// Receives what a running simulation reports. Every method has a no-op default.
+pub trait Observer {
+    /// A history row was recorded.
+    fn on_output(&mut self, _row: &HistoryRow) {}
+    /// A frame was taken.
+    fn on_frame(&mut self, _frame: &Frame) {}
+    /// Progress as a fraction of the end time, in [0, 1].
+    fn on_progress(&mut self, _fraction: Real) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Silent;
+
+impl Observer for Silent {}

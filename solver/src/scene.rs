@@ -42,3 +42,251 @@ pub fn check(
         })
     }
 }
+
+use crate::bond::BondParams;
+use crate::contact::ContactParams;
+use crate::integrator::IntegratorParams;
+use crate::material::Elastic;
+use crate::mesh::QuadtreeSpec;
+use serde::{Deserialize, Serialize};
+
+/// The layer of ice on its rigid base (the half `x ≥ 0` is modelled).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Layer {
+    /// Thickness H, m (default: 60, the paper's B/H = 10/600 read with B = 1 m).
+    pub thickness: Real,
+    /// Modelled half-width W, m (default: 60; the paper does not give it).
+    pub half_width: Real,
+}
+
+impl Default for Layer {
+    fn default() -> Self {
+        Self {
+            thickness: 60.0,
+            half_width: 60.0,
+        }
+    }
+}
+
+/// The rigid flat indenter.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IndenterSpec {
+    /// Full width B, m (default: 1.0; the paper's cases are 1.0, 0.6 and 0.2).
+    pub width: Real,
+    /// Downward speed from first touch, m/s (default: 0.1).
+    pub velocity: Real,
+    /// Contact penalty against the ice, Pa (default: 1e10, the paper's interaction stiffness).
+    pub stiffness: Real,
+}
+
+impl Default for IndenterSpec {
+    fn default() -> Self {
+        Self {
+            width: 1.0,
+            velocity: 0.1,
+            stiffness: 1e10,
+        }
+    }
+}
+
+/// Mesh controls of the half layer (see [`QuadtreeSpec`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeshSpec {
+    /// Elements across the indenter half-width, − (default: 10).
+    pub density: Real,
+    /// Side of the fine zone in indenter half-widths, − (default: 3).
+    pub fine_zone: Real,
+    /// Growth of the element size with distance from the fine zone, − (default: 0.25).
+    pub grading: Real,
+}
+
+impl Default for MeshSpec {
+    fn default() -> Self {
+        Self {
+            density: 10.0,
+            fine_zone: 3.0,
+            grading: 0.25,
+        }
+    }
+}
+
+/// How long to run and what to record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunSpec {
+    /// End time after first contact, s (default: 0.3, the paper's collapse time for B = 1 m).
+    pub end_time: Real,
+    /// End penetration, m (default: none).
+    pub end_penetration: Option<Real>,
+    /// Interval between history rows, s (default: 1e-3).
+    pub output_interval: Real,
+    /// Times at which frames are taken, s (default: none).
+    pub frames: Vec<Real>,
+    /// Collapse: stop when the pressure falls below this fraction of its peak after the peak,
+    /// − (default: 0.5; 0 disables).
+    pub collapse_fraction: Real,
+}
+
+impl Default for RunSpec {
+    fn default() -> Self {
+        Self {
+            end_time: 0.3,
+            end_penetration: None,
+            output_interval: 1e-3,
+            frames: Vec::new(),
+            collapse_fraction: 0.5,
+        }
+    }
+}
+
+/// One indentation case: geometry, materials, mesh, loading, numerics and stop rules. Every field
+/// has a documented default equal to the paper's parameters where the paper gives one.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scene {
+    /// Layer geometry.
+    pub layer: Layer,
+    /// The indenter.
+    pub indenter: IndenterSpec,
+    /// Elastic constants of the ice.
+    pub material: Elastic,
+    /// Bond law (the intact mesh lines).
+    pub bond: BondParams,
+    /// Contact between fragments.
+    pub contact: ContactParams,
+    /// Mesh controls.
+    pub mesh: MeshSpec,
+    /// Time integration.
+    pub numerics: IntegratorParams,
+    /// Duration, output and stop rules.
+    pub run: RunSpec,
+}
+
+impl Scene {
+    /// The paper's example with indenter width `b` (1.0, 0.6 or 0.2 m).
+    pub fn paper(width: Real) -> Self {
+        let mut s = Self::default();
+        s.indenter.width = width;
+        s
+    }
+
+    /// A named preset: `paper-b1.0`, `paper-b0.6`, `paper-b0.2`.
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "paper-b1.0" => Some(Self::paper(1.0)),
+            "paper-b0.6" => Some(Self::paper(0.6)),
+            "paper-b0.2" => Some(Self::paper(0.2)),
+            _ => None,
+        }
+    }
+
+    /// Names of the presets.
+    pub const PRESETS: [&'static str; 3] = ["paper-b1.0", "paper-b0.6", "paper-b0.2"];
+
+    /// The quadtree spec of this scene's mesh.
+    pub fn quadtree(&self) -> QuadtreeSpec {
+        QuadtreeSpec {
+            half_width: self.layer.half_width,
+            thickness: self.layer.thickness,
+            indenter_half_width: 0.5 * self.indenter.width,
+            density: self.mesh.density,
+            fine_zone: self.mesh.fine_zone,
+            grading: self.mesh.grading,
+        }
+    }
+
+    /// Checks every field; the error names it by its dotted path (`indenter.width`).
+    pub fn validate(&self) -> Result<(), InvalidField> {
+        check(
+            "layer.thickness",
+            self.layer.thickness,
+            |v| v > 0.0,
+            "a positive thickness in m",
+        )?;
+        check(
+            "layer.half_width",
+            self.layer.half_width,
+            |v| v > 0.0,
+            "a positive width in m",
+        )?;
+        check(
+            "indenter.width",
+            self.indenter.width,
+            |v| v > 0.0,
+            "a positive width in m",
+        )?;
+        check(
+            "indenter.width",
+            self.indenter.width,
+            |v| v <= 2.0 * self.layer.half_width,
+            "at most twice layer.half_width",
+        )?;
+        check(
+            "indenter.velocity",
+            self.indenter.velocity,
+            |v| v > 0.0,
+            "a positive speed in m/s",
+        )?;
+        check(
+            "indenter.stiffness",
+            self.indenter.stiffness,
+            |v| v > 0.0,
+            "a positive penalty in Pa",
+        )?;
+        self.material.validate().map_err(|e| e.within("material"))?;
+        check(
+            "bond.penalty_factor",
+            self.bond.penalty_factor,
+            |v| v > 0.0,
+            "a positive multiple of E",
+        )?;
+        check(
+            "bond.shear_ratio",
+            self.bond.shear_ratio,
+            |v| v > 0.0,
+            "a positive ratio",
+        )?;
+        self.contact.validate().map_err(|e| e.within("contact"))?;
+        self.quadtree().validate().map_err(|e| {
+            let field = match e.field.as_str() {
+                "indenter_half_width" => "indenter.width".to_string(),
+                "half_width" | "thickness" => format!("layer.{}", e.field),
+                f => format!("mesh.{f}"),
+            };
+            InvalidField { field, ..e }
+        })?;
+        self.numerics.validate().map_err(|e| e.within("numerics"))?;
+        check(
+            "run.end_time",
+            self.run.end_time,
+            |v| v > 0.0,
+            "a positive time in s",
+        )?;
+        if let Some(p) = self.run.end_penetration {
+            check(
+                "run.end_penetration",
+                p,
+                |v| v > 0.0,
+                "a positive penetration in m",
+            )?;
+        }
+        check(
+            "run.output_interval",
+            self.run.output_interval,
+            |v| v > 0.0,
+            "a positive interval in s",
+        )?;
+        for &t in &self.run.frames {
+            check("run.frames", t, |v| v >= 0.0, "times >= 0 in s")?;
+        }
+        check(
+            "run.collapse_fraction",
+            self.run.collapse_fraction,
+            |v| (0.0..1.0).contains(&v),
+            "a fraction in [0, 1)",
+        )
+    }
+}

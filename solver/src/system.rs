@@ -11,6 +11,17 @@ use crate::math::{Mat2, Real, Vec2, ddot};
 use crate::mesh::{BoundaryEdge, Mesh};
 use crate::status::Halt;
 
+/// Wall time spent per stage of the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Bond and support forces.
+    pub bonds: std::time::Duration,
+    /// Contact detection and forces.
+    pub contact: std::time::Duration,
+    /// Element stresses, damping and integration.
+    pub elements: std::time::Duration,
+}
+
 /// Smallest det F before an element counts as degenerate (the paper's "near-zero area").
 pub const MIN_DET_F: Real = 1e-3;
 
@@ -42,6 +53,8 @@ pub struct System {
     pub time: Real,
     /// Steps taken.
     pub steps: u64,
+    /// Wall time per stage.
+    pub timings: StageTimes,
     dt: Option<Real>,
     omega_max: Option<Real>,
     ledger: Ledger,
@@ -75,6 +88,7 @@ impl System {
             load_scale: 1.0,
             time: 0.0,
             steps: 0,
+            timings: StageTimes::default(),
             dt: None,
             omega_max: None,
             ledger: Ledger::default(),
@@ -214,6 +228,7 @@ impl System {
         let full = self
             .steps
             .is_multiple_of(self.integrator.energy_interval.max(1));
+        let t0 = std::time::Instant::now();
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
@@ -227,6 +242,7 @@ impl System {
         let ext_before = self.boundary.load_power(el, self.load_scale)
             + apply_gravity(el, &self.gravity, self.integrator.mass_scaling);
         let (mut contact_stored, mut contact_before, mut indenter_power) = (0.0, 0.0, 0.0);
+        let t1 = std::time::Instant::now();
         if let Some(c) = self.contacts.as_mut() {
             contact_stored = c.accumulate_forces(el, &self.bonds, dt);
             contact_before = c.power_on_elements(el);
@@ -235,6 +251,7 @@ impl System {
             }
         }
 
+        let t2 = std::time::Instant::now();
         let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
         let damping = self.integrator.damping;
         let damped = !matches!(damping, Damping::None);
@@ -315,6 +332,10 @@ impl System {
             el.c[i] += v1 * dt;
             el.f[i] += fd1 * dt;
         }
+        let t3 = std::time::Instant::now();
+        self.timings.bonds += t1 - t0;
+        self.timings.contact += t2 - t1;
+        self.timings.elements += t3 - t2;
         let el = &self.elements;
         let ext_after = self.boundary.load_power(el, self.load_scale)
             + gravity_power(el, &self.gravity, self.integrator.mass_scaling);

@@ -15,6 +15,8 @@ pub struct BroadPhase {
     pub near_indenter: Vec<u32>,
     /// Number of rebuilds so far.
     pub rebuilds: u64,
+    /// Wall time spent in rebuilds.
+    pub rebuild_time: std::time::Duration,
     c0: Vec<Vec2>,
     f0: Vec<Mat2>,
     radius: Vec<Real>,
@@ -63,6 +65,7 @@ impl BroadPhase {
         excluded: impl Fn(u32, u32) -> bool,
         indenter: Option<Aabb>,
     ) {
+        let start = std::time::Instant::now();
         let n = el.len();
         let half = 0.5 * self.skin;
         let boxes: Vec<Aabb> = (0..n)
@@ -113,5 +116,6 @@ impl BroadPhase {
             .collect();
         self.rebuilds += 1;
         self.dirty = false;
+        self.rebuild_time += start.elapsed();
     }
 }

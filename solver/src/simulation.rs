@@ -1,0 +1,333 @@
+//! One indentation case end to end: the scene's mesh, supports, indenter and contact, stepped until
+//! a stop rule fires.
+
+use crate::bond::BondState;
+use crate::boundary::Support;
+use crate::contact::Indenter;
+use crate::math::{Real, Vec2};
+use crate::mesh::quadtree_layer;
+use crate::observer::{Frame, HistoryRow, Observer};
+use crate::scene::{InvalidField, Scene};
+use crate::status::{Halt, Status};
+use crate::system::System;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// The peak of the average contact pressure.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Peak {
+    /// Peak average contact pressure, Pa.
+    pub pressure: Real,
+    /// Time of the peak, s.
+    pub time: Real,
+    /// Penetration at the peak, m.
+    pub penetration: Real,
+}
+
+/// Work counters and wall time per stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Counters {
+    /// Steps taken.
+    pub steps: u64,
+    /// Elements at the start.
+    pub elements_start: usize,
+    /// Elements at the end.
+    pub elements_end: usize,
+    /// Bonds at the start.
+    pub bonds: usize,
+    /// Time step, s.
+    pub dt: Real,
+    /// Wall time of the whole run, s.
+    pub wall_seconds: Real,
+    /// Wall time in bond forces, s.
+    pub bonds_seconds: Real,
+    /// Wall time in contact (broad and narrow phase), s.
+    pub contact_seconds: Real,
+    /// Wall time in broad-phase rebuilds, s.
+    pub broad_seconds: Real,
+    /// Wall time in element stresses and integration, s.
+    pub elements_seconds: Real,
+    /// Broad-phase rebuilds.
+    pub broad_rebuilds: u64,
+    /// Element-steps per second of wall time.
+    pub element_steps_per_second: Real,
+}
+
+/// The result of one case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// How the run ended.
+    pub status: Status,
+    /// Why it stopped early, if it did (human-readable).
+    pub reason: Option<String>,
+    /// History rows at the output interval.
+    pub history: Vec<HistoryRow>,
+    /// Peak pressure.
+    pub peak: Peak,
+    /// Counters and timings.
+    pub counters: Counters,
+}
+
+/// A running indentation case.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    scene: Scene,
+    system: System,
+    surface: Real,
+}
+
+impl Simulation {
+    /// Builds the case: validates the scene, meshes the half layer, fixes the base, puts the
+    /// symmetry roller on x = 0, and places the indenter on the top surface.
+    pub fn new(scene: &Scene) -> Result<Self, InvalidField> {
+        scene.validate()?;
+        let spec = scene.quadtree();
+        let (_, h) = spec.effective_domain();
+        let mesh = quadtree_layer(&spec);
+        let mut system = System::new(&mesh, scene.material, scene.bond, scene.numerics);
+        let tol = 1e-9 * h;
+        system.support(|e| e.p0.y.abs() < tol && e.p1.y.abs() < tol, Support::Fixed);
+        system.support(
+            |e| e.p0.x.abs() < tol && e.p1.x.abs() < tol,
+            Support::Roller {
+                normal: Vec2::new(1.0, 0.0),
+            },
+        );
+        let b = 0.5 * scene.indenter.width;
+        let indenter = Indenter {
+            half_width: b,
+            height: scene.indenter.width.max(spec.fine_size() * 4.0),
+            bottom: h,
+            velocity: scene.indenter.velocity,
+            stiffness: scene.indenter.stiffness,
+            friction: 0.0,
+        };
+        system.enable_contact(scene.contact, Some(indenter));
+        Ok(Self {
+            scene: scene.clone(),
+            system,
+            surface: h,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The mechanical system (elements, bonds, contact).
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+
+    /// Indenter penetration, m.
+    pub fn penetration(&self) -> Real {
+        self.system
+            .contacts
+            .as_ref()
+            .and_then(|c| c.indenter)
+            .map_or(0.0, |i| self.surface - i.bottom)
+    }
+
+    /// The current state as a frame.
+    pub fn frame(&self) -> Frame {
+        let el = &self.system.elements;
+        let n = el.len();
+        Frame {
+            time: self.system.time,
+            penetration: self.penetration(),
+            polygons: (0..n).map(|i| el.current_polygon(i)).collect(),
+            fragment: fragments(n, &self.system.bonds).0,
+            softened: vec![false; n],
+            stress: (0..n)
+                .map(|i| {
+                    let s = el.global_stress(i);
+                    [s.m11, s.m22, s.m12]
+                })
+                .collect(),
+            displacement: (0..n).map(|i| el.c[i] - el.ref_centroid[i]).collect(),
+            indenter: self
+                .system
+                .contacts
+                .as_ref()
+                .and_then(|c| c.indenter)
+                .map_or_else(Vec::new, |i| i.outline()),
+        }
+    }
+
+    fn row(&self) -> HistoryRow {
+        let sys = &self.system;
+        let e = sys.energies();
+        let (force, contact_length) = sys
+            .contacts
+            .as_ref()
+            .map_or((0.0, 0.0), |c| (c.indenter_force.y, c.contact_length));
+        let broken = sys
+            .bonds
+            .state
+            .iter()
+            .filter(|s| **s != BondState::Intact)
+            .count() as u64;
+        HistoryRow {
+            time: sys.time,
+            penetration: self.penetration(),
+            force,
+            pressure: force / (0.5 * self.scene.indenter.width),
+            contact_length,
+            bonds_broken: broken,
+            splits: 0,
+            fragments: fragments(sys.elements.len(), &sys.bonds).1 as u64,
+            kinetic: e.kinetic,
+            elastic: e.elastic_elements + e.elastic_bonds,
+            contact: e.contact,
+            external_work: e.external_work,
+            damping: e.damping,
+            friction: e.friction,
+            balance_error: sys.energy_error().0,
+        }
+    }
+
+    /// Runs to a stop rule, reporting to `observer`. Never panics on a bad numerical state: a
+    /// diverged or degenerate run ends with its status.
+    pub fn run(&mut self, observer: &mut impl Observer) -> Outcome {
+        let start = Instant::now();
+        let run = self.scene.run.clone();
+        let elements_start = self.system.elements.len();
+        let dt = self.system.time_step();
+        let mut history = Vec::new();
+        let mut peak = Peak::default();
+        let mut next_output = 0.0;
+        let mut frames: Vec<Real> = run.frames.clone();
+        frames.sort_by(Real::total_cmp);
+        let mut next_frame = 0;
+        let mut last_progress = 0.0;
+        let (mut status, mut reason) = (Status::Finished, None);
+        loop {
+            let t = self.system.time;
+            if next_frame < frames.len() && t >= frames[next_frame] {
+                observer.on_frame(&self.frame());
+                next_frame += 1;
+            }
+            if t >= run.end_time || run.end_penetration.is_some_and(|p| self.penetration() >= p) {
+                break;
+            }
+            if let Err(halt) = self.system.step() {
+                status = halt.status();
+                reason = Some(halt.to_string());
+                if let Halt::Degenerate { .. } = halt {
+                    // The state is still finite: record where it stopped.
+                    history.push(self.row());
+                }
+                break;
+            }
+            let row_due = self.system.time >= next_output;
+            let c = self.system.contacts.as_ref();
+            let force = c.map_or(0.0, |c| c.indenter_force.y);
+            let pressure = force / (0.5 * self.scene.indenter.width);
+            if pressure > peak.pressure {
+                peak = Peak {
+                    pressure,
+                    time: self.system.time,
+                    penetration: self.penetration(),
+                };
+            }
+            if row_due {
+                let row = self.row();
+                observer.on_output(&row);
+                history.push(row);
+                next_output += run.output_interval;
+                let progress = (self.system.time / run.end_time).min(1.0);
+                if progress - last_progress >= 0.001 {
+                    observer.on_progress(progress);
+                    last_progress = progress;
+                }
+            }
+            if run.collapse_fraction > 0.0
+                && peak.pressure > 0.0
+                && pressure < run.collapse_fraction * peak.pressure
+                && self.system.time > peak.time
+            {
+                status = Status::Collapsed;
+                reason = Some(format!(
+                    "pressure {:.3} MPa fell below {} of the peak {:.3} MPa",
+                    pressure / 1e6,
+                    run.collapse_fraction,
+                    peak.pressure / 1e6
+                ));
+                history.push(self.row());
+                break;
+            }
+        }
+        if status == Status::Finished && history.last().is_none_or(|r| r.time < self.system.time) {
+            history.push(self.row());
+        }
+        observer.on_progress(1.0);
+        let wall = start.elapsed().as_secs_f64();
+        let timing = self.system.timings;
+        let steps = self.system.steps;
+        let c = self.system.contacts.as_ref();
+        Outcome {
+            status,
+            reason,
+            history,
+            peak,
+            counters: Counters {
+                steps,
+                elements_start,
+                elements_end: self.system.elements.len(),
+                bonds: self.system.bonds.len(),
+                dt,
+                wall_seconds: wall,
+                bonds_seconds: secs(timing.bonds),
+                contact_seconds: secs(timing.contact),
+                broad_seconds: c.map_or(0.0, |c| secs(c.broad.rebuild_time)),
+                elements_seconds: secs(timing.elements),
+                broad_rebuilds: c.map_or(0, |c| c.broad.rebuilds),
+                element_steps_per_second: if wall > 0.0 {
+                    steps as Real * elements_start as Real / wall
+                } else {
+                    0.0
+                },
+            },
+        }
+    }
+}
+
+fn secs(d: Duration) -> Real {
+    d.as_secs_f64()
+}
+
+/// Fragment id of every element (connected components of intact bonds, numbered by their lowest
+/// element) and the number of fragments.
+pub fn fragments(n: usize, bonds: &crate::bond::Bonds) -> (Vec<u32>, usize) {
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for k in 0..bonds.len() {
+        if bonds.state[k] == BondState::Intact {
+            let (a, b) = (find(&mut parent, bonds.a[k]), find(&mut parent, bonds.b[k]));
+            if a != b {
+                let (lo, hi) = (a.min(b), a.max(b));
+                parent[hi as usize] = lo;
+            }
+        }
+    }
+    let mut id = vec![u32::MAX; n];
+    let mut count = 0;
+    let out = (0..n as u32)
+        .map(|i| {
+            let r = find(&mut parent, i) as usize;
+            if id[r] == u32::MAX {
+                id[r] = count;
+                count += 1;
+            }
+            id[r]
+        })
+        .collect();
+    (out, count as usize)
+}
