@@ -107,6 +107,9 @@ pub struct Contacts {
     pub contact_length: Real,
     /// Contact points at the last step (element–element, element–indenter).
     pub active_points: (usize, usize),
+    /// Points on the indenter face at the last step: (x of the contact point m, normal force N/m,
+    /// tributary length m). Pressure at a point is force / length.
+    pub indenter_points: Vec<(Real, Real, Real)>,
     /// Energy stored in the contact springs at the last step, J/m.
     pub stored_energy: Real,
     /// Bonded neighbours of each element: (other element, bond index).
@@ -138,6 +141,7 @@ impl Contacts {
             indenter_force: Vec2::zeros(),
             contact_length: 0.0,
             active_points: (0, 0),
+            indenter_points: Vec::new(),
             stored_energy: 0.0,
             neighbours: Vec::new(),
             free: Vec::new(),
@@ -320,6 +324,7 @@ impl Contacts {
         }
         let mut energy = 0.0;
         let mut total = Vec2::zeros();
+        self.indenter_points.clear();
         for c in &found {
             let i = c.a as usize;
             let kn = ind.stiffness / el.size[i] * c.len;
@@ -330,6 +335,7 @@ impl Contacts {
             total -= f;
             if c.normal.y < 0.0 {
                 self.contact_length = self.contact_length.max(c.point.x.min(ind.half_width));
+                self.indenter_points.push((c.point.x, fn_, c.len));
             }
         }
         let count = found.len();
