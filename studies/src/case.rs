@@ -1,0 +1,216 @@
+//! Running one case to an output folder: `case.toml` (the resolved scene), `history.csv`,
+//! `summary.json` and frames (`frames/*.svg`, `frames/*.vtu`).
+
+use crate::frames::{self, SvgOptions};
+use anyhow::{Context, Result};
+use serde::Serialize;
+use solver::observer::{Frame, HistoryRow, Observer};
+use solver::simulation::{Counters, Peak};
+use solver::{Outcome, Scene, Simulation, Status};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A scene file could not be used. The message names the file, the key and what was expected.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// TOML syntax, an unknown key or a wrong type.
+    #[error("{file}: {message}")]
+    Parse {
+        /// The file.
+        file: PathBuf,
+        /// toml's message (with line, column and key).
+        message: String,
+    },
+    /// A value outside its range.
+    #[error("{file}: {source}")]
+    Invalid {
+        /// The file (or preset name).
+        file: PathBuf,
+        /// The field.
+        source: solver::scene::InvalidField,
+    },
+}
+
+/// Reads and validates a scene file.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    parse_scene(&text, path)
+}
+
+/// Parses and validates scene TOML; `origin` names it in errors.
+pub fn parse_scene(text: &str, origin: &Path) -> Result<Scene, SceneError> {
+    let scene: Scene = toml::from_str(text).map_err(|e| {
+        let at = e.span().map_or(String::new(), |span| {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("line {line}, column {col}: ")
+        });
+        SceneError::Parse {
+            file: origin.to_path_buf(),
+            message: format!("{at}{}", e.message()),
+        }
+    })?;
+    scene.validate().map_err(|source| SceneError::Invalid {
+        file: origin.to_path_buf(),
+        source,
+    })?;
+    Ok(scene)
+}
+
+/// What `summary.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// How the run ended.
+    pub status: Status,
+    /// Why it stopped early.
+    pub reason: Option<String>,
+    /// Peak average contact pressure.
+    pub peak: Peak,
+    /// Work and timing counters.
+    pub counters: Counters,
+    /// The solver version that produced it.
+    pub solver_version: &'static str,
+}
+
+impl Summary {
+    /// The summary of an outcome.
+    pub fn of(outcome: &Outcome) -> Self {
+        Self {
+            status: outcome.status,
+            reason: outcome.reason.clone(),
+            peak: outcome.peak,
+            counters: outcome.counters,
+            solver_version: env!("CARGO_PKG_VERSION"),
+        }
+    }
+}
+
+/// The history as CSV (one header line, full precision).
+pub fn history_csv(rows: &[HistoryRow]) -> String {
+    let mut s = String::from(
+        "time,penetration,force,pressure,contact_length,bonds_broken,splits,fragments,kinetic,elastic,contact,external_work,damping,friction,balance_error\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            r.time,
+            r.penetration,
+            r.force,
+            r.pressure,
+            r.contact_length,
+            r.bonds_broken,
+            r.splits,
+            r.fragments,
+            r.kinetic,
+            r.elastic,
+            r.contact,
+            r.external_work,
+            r.damping,
+            r.friction,
+            r.balance_error
+        );
+    }
+    s
+}
+
+/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+/// Collects frames, writes them as they come, and forwards progress.
+struct Recorder<'a, P: FnMut(f64)> {
+    frames_dir: &'a Path,
+    written: Vec<PathBuf>,
+    error: Option<anyhow::Error>,
+    progress: P,
+    half_width: f64,
+}
+
+impl<P: FnMut(f64)> Recorder<'_, P> {
+    fn write_frame(&mut self, frame: &Frame) -> Result<()> {
+        std::fs::create_dir_all(self.frames_dir)
+            .with_context(|| format!("creating {}", self.frames_dir.display()))?;
+        let stem = format!("frame_{:08.5}", frame.time);
+        // Zoom on the indentation zone: a few indenter widths around the punch.
+        let b = self.half_width;
+        let top = frame
+            .polygons
+            .iter()
+            .flatten()
+            .map(|p| p.y)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let opts = SvgOptions {
+            viewport: Some([-6.0 * b, top - 6.0 * b, 6.0 * b, top + 1.0 * b]),
+            mirror: true,
+            title: Some(format!("t = {:.4} s", frame.time)),
+            ..SvgOptions::default()
+        };
+        let svg = self.frames_dir.join(format!("{stem}.svg"));
+        write_atomic(&svg, frames::svg(frame, &opts).as_bytes())?;
+        let vtu = self.frames_dir.join(format!("{stem}.vtu"));
+        write_atomic(&vtu, frames::vtu(frame).as_bytes())?;
+        self.written.extend([svg, vtu]);
+        Ok(())
+    }
+}
+
+impl<P: FnMut(f64)> Observer for Recorder<'_, P> {
+    fn on_frame(&mut self, frame: &Frame) {
+        if self.error.is_none()
+            && let Err(e) = self.write_frame(frame)
+        {
+            self.error = Some(e);
+        }
+    }
+
+    fn on_progress(&mut self, fraction: f64) {
+        (self.progress)(fraction);
+    }
+}
+
+/// Runs `scene` and writes its results into `out`. `progress` receives the fraction done.
+pub fn run_case(scene: &Scene, out: &Path, progress: impl FnMut(f64)) -> Result<Outcome> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let resolved = toml::to_string_pretty(scene).context("serialising the scene")?;
+    write_atomic(&out.join("case.toml"), resolved.as_bytes())?;
+    let mut sim = Simulation::new(scene).context("building the simulation")?;
+    let frames_dir = out.join("frames");
+    let mut rec = Recorder {
+        frames_dir: &frames_dir,
+        written: Vec::new(),
+        error: None,
+        progress,
+        half_width: 0.5 * scene.indenter.width,
+    };
+    let outcome = sim.run(&mut rec);
+    if let Some(e) = rec.error {
+        return Err(e);
+    }
+    write_atomic(
+        &out.join("history.csv"),
+        history_csv(&outcome.history).as_bytes(),
+    )?;
+    let summary = serde_json::to_string_pretty(&Summary::of(&outcome)).context("summary")?;
+    write_atomic(&out.join("summary.json"), summary.as_bytes())?;
+    Ok(outcome)
+}
