@@ -1,12 +1,16 @@
-//! Element-steps per second of an intact, elastic, bonded block (`just bench`).
+//! Element-steps per second (`just bench`).
 //!
-//! Blocks of about 10³, 10⁴ and 10⁵ quadrilaterals on a fixed base, vibrating without damping.
-//! divan reports time per iteration; one iteration is `STEPS` steps of the whole block, and the
+//! * `bonded_block`: blocks of about 10³, 10⁴ and 10⁵ quadrilaterals on a fixed base, intact,
+//!   elastic, vibrating without damping.
+//! * `paper_scene`: the paper's half layer (B = 1 m) at mesh densities 5, 10 and 20, with the
+//!   indenter pressing and contact on.
+//!
+//! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
 
 use divan::counter::ItemsCount;
 use solver::math::{Mat2, Vec2, mat2};
-use solver::{BondParams, Elastic, IntegratorParams, Support, System};
+use solver::{BondParams, Elastic, IntegratorParams, Scene, Simulation, Support, System};
 
 const STEPS: u64 = 20;
 
@@ -43,6 +47,27 @@ fn bonded_block(bencher: divan::Bencher, n: usize) {
             // A diverged run would make the number meaningless: fail loudly.
             if let Err(h) = sys.run(STEPS) {
                 panic!("benchmark block diverged: {h}");
+            }
+        });
+}
+
+/// The paper's scene at mesh density `density` (853, 1822 and 5005 elements).
+#[divan::bench(args = [5.0, 10.0, 20.0], sample_count = 10)]
+fn paper_scene(bencher: divan::Bencher, density: f64) {
+    let mut scene = Scene::paper(1.0);
+    scene.mesh.density = density;
+    let mut sim = match Simulation::new(&scene) {
+        Ok(s) => s,
+        Err(e) => panic!("paper scene invalid: {e}"),
+    };
+    let sys = sim.system_mut();
+    sys.time_step();
+    let elements = sys.elements.len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            if let Err(h) = sys.run(STEPS) {
+                panic!("paper scene diverged: {h}");
             }
         });
 }

@@ -120,6 +120,11 @@ impl Simulation {
         &self.system
     }
 
+    /// The mechanical system, mutably (to step it directly, as the benchmarks do).
+    pub fn system_mut(&mut self) -> &mut System {
+        &mut self.system
+    }
+
     /// Indenter penetration, m.
     pub fn penetration(&self) -> Real {
         self.system
