@@ -108,11 +108,9 @@ fn no_force_at_positive_gap() {
 /// speed passes 1 mm/s) when tan θ = tan φ within 2%, and it moves less than 1 mm (elastic
 /// deflection is about 10 µm) while tan θ < 0.98 tan φ.
 ///
-/// Known failure, under investigation: the half-edge contact law lets the block creep from
-/// tan θ ≈ 0.87 tan φ and slide at 0.89–0.90 tan φ (4 s ramp; earlier for slower ramps), so the
-/// onset is rate dependent. The impact and gap tests pass; the indenter is frictionless.
+/// Regression: with one contact point at the centre of each half-edge the block's support polygon
+/// was [L/4, 3L/4], and it tipped over at tan θ = 0.5, which looked like early sliding.
 #[test]
-#[ignore = "slip onset 10% below tan φ with the half-edge law; see the doc comment"]
 fn block_on_slope_slides_at_friction_angle() {
     let base = mesh::structured_quads(vec2(-5.0, -1.0), 10.0, 1.0, 1, 1);
     let block = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);

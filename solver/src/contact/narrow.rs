@@ -5,11 +5,12 @@
 //!
 //! Every free edge of element A is split at its midpoint into two halves. A half presses on a free
 //! face of B that it faces (outward normals opposed) and overlaps when projected onto the face line.
-//! The overlap is an interval of the half; its centre `q` is the contact point, the penetration `d`
-//! is measured there, and the overlap length (projected onto the face) is the tributary length `L`.
-//! Of the faces of B that qualify, the one with the largest overlap is used (then the least
-//! penetrated). So a flat face pressed onto a flat face is integrated exactly (a linear gap over
-//! each half, midpoint rule); a half sliding off the end of a face loses its share continuously;
+//! The overlap is an interval of the half (its length projected onto the face is the tributary
+//! length `L`); its two ends are contact points with `L/2` each (trapezoidal rule), the
+//! penetration measured at each. Of the faces of B that qualify, the one with the largest overlap
+//! is used (then the least penetrated at the overlap centre). So a flat face pressed onto a flat
+//! face is integrated exactly (a linear gap); a half sliding off the end of a face loses its share
+//! continuously;
 //! and a corner at zero depth on a grazing face, which its halves barely overlap, is not mistaken
 //! for the contact. (Vertex-to-edge contact with vertex tributaries was tried first: at corners and
 //! element junctions its forces jump, and an undamped impact then gained 50% energy.) Every pair is
@@ -391,7 +392,8 @@ fn half_edge_contacts(
         let ne = Vec2::new(p1.y - p0.y, p0.x - p1.x); // outward normal × length
         let (pm, rm) = (0.5 * (p0 + p1), 0.5 * (r0 + r1));
         for (half, (pv, rv)) in [(p0, r0), (p1, r1)].into_iter().enumerate() {
-            let mut best: Option<Candidate> = None;
+            // (face, τ range, overlap length, depth at the overlap centre)
+            let mut best: Option<(usize, Real, Real, Real, Real)> = None;
             for (k, &(u, n, len)) in faces.iter().enumerate() {
                 if free_b & (1 << k) == 0 || ne.dot(&n) >= 0.0 {
                     continue;
@@ -409,26 +411,40 @@ fn half_edge_contacts(
                 }
                 let overlap = ds.abs() * (hi - lo);
                 let tc = 0.5 * (lo + hi);
-                let q = pv + (pm - pv) * tc;
+                let depth_c = -(pv + (pm - pv) * tc - pb[k]).dot(&n);
+                if depth_c > reach || overlap < best.map_or(0.0, |(_, _, _, o, _)| o) {
+                    continue;
+                }
+                if best.is_some_and(|(_, _, _, o, d)| o == overlap && d <= depth_c) {
+                    continue;
+                }
+                best = Some((k, lo, hi, overlap, depth_c));
+            }
+            // Trapezoidal rule over the overlap: one point at each end, half the length each. It is
+            // exact for a linear gap, and its points span the whole overlap, so a face can carry its
+            // resultant anywhere on it (with points at the half centres, a block on a slope tipped
+            // over at tan θ = 0.5 instead of 1).
+            let Some((k, lo, hi, overlap, _)) = best else {
+                continue;
+            };
+            let n = faces[k].1;
+            for (end, tau) in [lo, hi].into_iter().enumerate() {
+                let q = pv + (pm - pv) * tau;
                 let depth = -(q - pb[k]).dot(&n);
-                if depth <= 0.0 || depth > reach {
+                if depth <= 0.0 {
                     continue;
                 }
-                if best.is_some_and(|c| c.len > overlap || (c.len == overlap && c.depth <= depth)) {
-                    continue;
-                }
-                best = Some(Candidate {
+                out.push(Candidate {
                     a,
-                    half: 2 * e as u32 + half as u32,
+                    half: 4 * e as u32 + 2 * half as u32 + end as u32,
                     b,
                     depth,
                     normal: n,
-                    len: overlap,
+                    len: 0.5 * overlap,
                     point: q,
-                    arm_a: rv + (rm - rv) * tc - xa,
+                    arm_a: rv + (rm - rv) * tau - xa,
                 });
             }
-            out.extend(best);
         }
     }
 }
