@@ -100,8 +100,17 @@ impl Boundary {
         });
     }
 
-    /// Adds ground-bond forces to the elements and returns their stored energy, J/m.
+    /// Adds ground-bond forces to the elements, records the reactions, and returns their stored
+    /// energy, J/m.
     pub fn accumulate_ground_forces(&mut self, el: &mut Elements) -> Real {
+        let (energy, reactions) = self.ground_forces(el);
+        self.reactions = reactions;
+        energy
+    }
+
+    /// Adds ground-bond forces to the elements; returns their stored energy (J/m) and the
+    /// reactions `[fixed, roller]` (N/m).
+    pub fn ground_forces(&self, el: &mut Elements) -> (Real, [Vec2; 2]) {
         let mut energy = 0.0;
         let mut reactions = [Vec2::zeros(); 2];
         for gb in &self.ground {
@@ -119,8 +128,7 @@ impl Boundary {
                 el.gforce[i] += outer(&f, &gb.arms[q]);
             }
         }
-        self.reactions = reactions;
-        energy
+        (energy, reactions)
     }
 
     /// Adds the dead loads to the elements.

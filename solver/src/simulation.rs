@@ -100,7 +100,6 @@ impl Simulation {
             bottom: h,
             velocity: scene.indenter.velocity,
             stiffness: scene.indenter.stiffness,
-            friction: 0.0,
         };
         system.enable_contact(scene.contact, Some(indenter));
         Ok(Self {

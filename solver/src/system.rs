@@ -469,7 +469,7 @@ impl System {
             el.force.fill(Vec2::zeros());
             el.gforce.fill(Mat2::zeros());
             self.bonds.accumulate_forces::<false>(&mut el);
-            self.boundary.clone().accumulate_ground_forces(&mut el);
+            self.boundary.ground_forces(&mut el);
             internal_forces(&mut el, &self.material);
             let mut rq = 0.0;
             for i in 0..n {

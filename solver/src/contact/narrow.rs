@@ -37,10 +37,9 @@ pub struct Indenter {
     pub bottom: Real,
     /// Downward speed, m/s.
     pub velocity: Real,
-    /// Normal penalty, Pa (traction ≈ K d / h with h the element size).
+    /// Normal penalty, Pa (traction ≈ K d / h with h the element size). The indenter is smooth
+    /// (frictionless), as in the paper.
     pub stiffness: Real,
-    /// Friction coefficient against the ice (0: smooth, as in the paper).
-    pub friction: Real,
 }
 
 impl Indenter {
