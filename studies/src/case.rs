@@ -1,5 +1,6 @@
 //! Running one case to an output folder: `case.toml` (the resolved scene), `history.csv`,
-//! `summary.json` and frames (`frames/*.svg`, `frames/*.vtu`).
+//! `summary.json` and frames: `frames/frame_T.svg` (fragments coloured), `frame_T_stress.svg`
+//! (von Mises stress) and `frame_T.vtu` (ParaView).
 
 use crate::frames::{self, SvgOptions};
 use anyhow::{Context, Result};
@@ -167,9 +168,15 @@ impl<P: FnMut(f64)> Recorder<'_, P> {
         };
         let svg = self.frames_dir.join(format!("{stem}.svg"));
         write_atomic(&svg, frames::svg(frame, &opts).as_bytes())?;
+        let stress_opts = SvgOptions {
+            colouring: frames::Colouring::StressVonMises,
+            ..opts
+        };
+        let stress = self.frames_dir.join(format!("{stem}_stress.svg"));
+        write_atomic(&stress, frames::svg(frame, &stress_opts).as_bytes())?;
         let vtu = self.frames_dir.join(format!("{stem}.vtu"));
         write_atomic(&vtu, frames::vtu(frame).as_bytes())?;
-        self.written.extend([svg, vtu]);
+        self.written.extend([svg, stress, vtu]);
         Ok(())
     }
 }

@@ -77,7 +77,7 @@ fn bad_scene_files_name_file_and_key() {
 }
 
 /// A small case (15 m layer, density 4, 2 ms) runs to the end and writes case.toml, history.csv,
-/// summary.json and the requested frame as SVG and VTU; the resolved case.toml reads back as the
+/// summary.json and the requested frame as two SVGs (fragments, stress) and a VTU; the resolved case.toml reads back as the
 /// same scene.
 #[test]
 fn run_writes_case_files() {
@@ -95,7 +95,7 @@ fn run_writes_case_files() {
         assert!(out.join(f).is_file(), "missing {f}");
     }
     let frames: Vec<_> = std::fs::read_dir(out.join("frames")).unwrap().collect();
-    assert_eq!(frames.len(), 2, "one SVG and one VTU");
+    assert_eq!(frames.len(), 3, "fragment SVG, stress SVG and VTU");
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     assert!(history.lines().count() >= 5, "{history}");
     let summary: serde_json::Value =
