@@ -78,8 +78,16 @@ pub struct Bonds {
     pub edge_index: Vec<[u16; 2]>,
     /// State.
     pub state: Vec<BondState>,
-    /// True while every bond has k_n = k_s (kept by [`Bonds::push`]).
-    isotropic: bool,
+    /// Tensile strength of each bond (normal traction at which it breaks), Pa (∞: no failure).
+    pub tension_limit: Vec<Real>,
+    /// Cohesion of each bond (shear traction at zero normal stress at which it breaks), Pa.
+    pub cohesion_limit: Vec<Real>,
+    /// Friction coefficient μ = tan φ of the failure criterion `|t_s| > c + μ σ_n`.
+    pub friction: Real,
+    /// Normal penalty p_b, Pa.
+    pub penalty: Real,
+    /// Shear penalty over normal penalty.
+    pub shear_ratio: Real,
 }
 
 /// Tractions of a bond at one Gauss point.
@@ -92,27 +100,40 @@ pub struct BondTraction {
 }
 
 impl Bonds {
-    /// Bonds on the shared edges of a mesh whose elements are `elements`, with penalty `p_b` Pa.
-    pub fn from_edges(
-        edges: &[SharedEdge],
-        elements: &Elements,
-        params: &BondParams,
-        young: Real,
-    ) -> Self {
-        let mut bonds = Self::default();
+    /// Bonds on the shared edges of a mesh whose elements are `elements`, with penalty
+    /// `penalty_factor · young` Pa.
+    pub fn from_edges(edges: &[SharedEdge], elements: &Elements, params: &BondParams, young: Real) -> Self {
+        let mut bonds = Self {
+            penalty: params.penalty_factor * young,
+            shear_ratio: params.shear_ratio,
+            ..Self::default()
+        };
         for e in edges {
-            bonds.push(
-                e,
-                elements,
-                params.penalty_factor * young,
-                params.shear_ratio,
-            );
+            bonds.push(e, elements);
         }
         bonds
     }
 
-    /// Adds a bond on edge `e` with normal penalty `pb` Pa and shear ratio `shear_ratio`.
-    pub fn push(&mut self, e: &SharedEdge, elements: &Elements, pb: Real, shear_ratio: Real) {
+    /// Adds an intact bond on edge `e` (no failure until limits are set).
+    pub fn push(&mut self, e: &SharedEdge, elements: &Elements) {
+        self.a.push(0);
+        self.b.push(0);
+        self.arm_a.push(Vec2::zeros());
+        self.arm_b.push(Vec2::zeros());
+        self.edge.push(Vec2::zeros());
+        self.h.push(0.0);
+        self.kn.push(0.0);
+        self.ks.push(0.0);
+        self.edge_index.push([0, 0]);
+        self.state.push(BondState::Intact);
+        self.tension_limit.push(Real::INFINITY);
+        self.cohesion_limit.push(Real::INFINITY);
+        self.reset(self.len() - 1, e, elements);
+    }
+
+    /// Recomputes bond `k` for edge `e` (its elements' current reference geometry); keeps its state
+    /// and limits. Used when a split moves a bond to a child or cuts it in two.
+    pub fn reset(&mut self, k: usize, e: &SharedEdge, elements: &Elements) {
         let (a, b) = (e.a as usize, e.b as usize);
         let (xa, xb) = (elements.ref_centroid[a], elements.ref_centroid[b]);
         let edge = e.p1 - e.p0;
@@ -120,30 +141,30 @@ impl Bonds {
         let n0 = -perp(&edge) / len;
         let h = (xb - xa).dot(&n0);
         let mid = e.p0 + edge * 0.5;
-        let find = |poly: &[Vec2], from: Vec2, to: Vec2| -> u16 {
-            let m = poly.len();
-            (0..m)
-                .find(|&k| poly[k] == from && poly[(k + 1) % m] == to)
-                .unwrap_or(0) as u16
-        };
-        self.edge_index.push([
-            find(elements.ref_polygon(a), e.p0, e.p1),
-            find(elements.ref_polygon(b), e.p1, e.p0),
-        ]);
-        self.a.push(e.a);
-        self.b.push(e.b);
-        self.arm_a.push(mid - xa);
-        self.arm_b.push(mid - xb);
-        self.edge.push(edge);
-        self.h.push(h);
-        self.kn.push(pb / h * 0.5 * len);
-        self.ks.push(pb * shear_ratio / h * 0.5 * len);
-        self.state.push(BondState::Intact);
-        self.isotropic = if self.len() == 1 {
-            shear_ratio == 1.0
-        } else {
-            self.isotropic && shear_ratio == 1.0
-        };
+        self.edge_index[k] = [
+            edge_index_of(elements.ref_polygon(a), e.p0, e.p1),
+            edge_index_of(elements.ref_polygon(b), e.p1, e.p0),
+        ];
+        self.a[k] = e.a;
+        self.b[k] = e.b;
+        self.arm_a[k] = mid - xa;
+        self.arm_b[k] = mid - xb;
+        self.edge[k] = edge;
+        self.h[k] = h;
+        self.kn[k] = self.penalty / h * 0.5 * len;
+        self.ks[k] = self.penalty * self.shear_ratio / h * 0.5 * len;
+    }
+
+    /// The edge of bond `k` as a shared edge (reference end points, a's CCW order).
+    pub fn shared_edge(&self, k: usize, elements: &Elements) -> SharedEdge {
+        let a = self.a[k] as usize;
+        let p0 = elements.ref_centroid[a] + self.arm_a[k] - 0.5 * self.edge[k];
+        SharedEdge {
+            a: self.a[k],
+            b: self.b[k],
+            p0,
+            p1: p0 + self.edge[k],
+        }
     }
 
     /// Number of bonds (intact and broken).
@@ -192,16 +213,32 @@ impl Bonds {
     /// `2 K g_m r_mᵀ + (1/6) K d eᵀ`, and the energy `g_mᵀ K g_m + (1/12) dᵀ K d` — the same numbers
     /// as the two-point sum, with half the arithmetic.
     pub fn accumulate_forces<const ENERGY: bool>(&self, el: &mut Elements) -> Real {
-        if self.isotropic || self.is_empty() {
-            self.accumulate::<ENERGY, true>(el)
+        if self.shear_ratio == 1.0 {
+            self.accumulate::<ENERGY, true, false>(el, &mut Vec::new())
         } else {
-            self.accumulate::<ENERGY, false>(el)
+            self.accumulate::<ENERGY, false, false>(el, &mut Vec::new())
+        }
+    }
+
+    /// As [`Bonds::accumulate_forces`], and also checks the failure criterion (paper eq. 1 plus
+    /// tension) at both Gauss points of every intact bond: it breaks when `t_n > T` or
+    /// `|t_s| > c + μ max(−t_n, 0)`. Breaking bonds are pushed to `breaks` (by index order); their
+    /// state is left for the caller to change after the step.
+    pub fn accumulate_forces_with_failure<const ENERGY: bool>(&self, el: &mut Elements, breaks: &mut Vec<u32>) -> Real {
+        if self.shear_ratio == 1.0 {
+            self.accumulate::<ENERGY, true, true>(el, breaks)
+        } else {
+            self.accumulate::<ENERGY, false, true>(el, breaks)
         }
     }
 
     /// The force loop. With `ISOTROPIC` (k_n = k_s for every bond, the default) `K = k I` and the
     /// current normal is not needed at all.
-    fn accumulate<const ENERGY: bool, const ISOTROPIC: bool>(&self, el: &mut Elements) -> Real {
+    fn accumulate<const ENERGY: bool, const ISOTROPIC: bool, const FAILURE: bool>(
+        &self,
+        el: &mut Elements,
+        breaks: &mut Vec<u32>,
+    ) -> Real {
         let mut energy = 0.0;
         for k in 0..self.len() {
             if self.state[k] != BondState::Intact {
@@ -215,6 +252,7 @@ impl Bonds {
             let gm = (el.c[b] + fb * rb) - (el.c[a] + fa * ra);
             let d = (fb - fa) * e;
             let (kg, kd) = if ISOTROPIC {
+                let _ = ks;
                 if ENERGY {
                     energy += kn * (gm.norm_squared() + d.norm_squared() / 12.0);
                 }
@@ -239,6 +277,22 @@ impl Bonds {
                 }
                 (kg, kd)
             };
+            if FAILURE {
+                // Tractions at the two Gauss points g = g_m ± d/(2√3): t = (p/h) g.
+                let t = fa * e;
+                let s = t / t.norm();
+                let inv_half = 1.0 / (0.5 * e.norm());
+                let (kfn, kfs) = (kn * inv_half, ks * inv_half);
+                let half_spread = d * (0.5 / 3f64.sqrt());
+                for g in [gm + half_spread, gm - half_spread] {
+                    let tn = kfn * (g.x * s.y - g.y * s.x);
+                    let ts = kfs * g.dot(&s);
+                    if tn > self.tension_limit[k] || ts.abs() > self.cohesion_limit[k] + self.friction * (-tn).max(0.0) {
+                        breaks.push(k as u32);
+                        break;
+                    }
+                }
+            }
             let f = kg * 2.0; // force on a, towards b; on b the opposite
             let spread = outer(&kd, &e) * (1.0 / 6.0);
             el.force[a] += f;
@@ -248,4 +302,12 @@ impl Bonds {
         }
         energy
     }
+}
+
+/// Index k of the edge `from → to` in a polygon (edge k runs from vertex k to k + 1).
+pub fn edge_index_of(poly: &[Vec2], from: Vec2, to: Vec2) -> u16 {
+    let m = poly.len();
+    (0..m)
+        .find(|&k| poly[k] == from && poly[(k + 1) % m] == to)
+        .unwrap_or(0) as u16
 }

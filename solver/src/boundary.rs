@@ -39,6 +39,8 @@ pub struct GroundBond {
     pub arms: [Vec2; 2],
     /// Stiffness per Gauss point, `(p_b / h) · L / 2`, N/m².
     pub k: Real,
+    /// Reference end points of the supported edge piece, m.
+    pub edge: [Vec2; 2],
 }
 
 /// A dead (fixed-direction, fixed-magnitude) point force on an element.
@@ -50,6 +52,24 @@ pub struct PointLoad {
     pub arm: Vec2,
     /// Force, N/m.
     pub force: Vec2,
+}
+
+/// A ground bond on edge `e` with penalty `pb` Pa.
+pub fn ground_bond(e: &BoundaryEdge, elements: &Elements, support: Support, pb: Real) -> GroundBond {
+    let xc = elements.ref_centroid[e.element as usize];
+    let edge = e.p1 - e.p0;
+    let len = edge.norm();
+    let n = -perp(&edge) / len;
+    let h = 2.0 * (e.p0 - xc).dot(&n);
+    let points = GAUSS_2.map(|s| e.p0 + edge * s);
+    GroundBond {
+        element: e.element,
+        support,
+        points,
+        arms: points.map(|p| p - xc),
+        k: pb / h * 0.5 * len,
+        edge: [e.p0, e.p1],
+    }
 }
 
 /// All boundary conditions on the elements.
@@ -73,19 +93,7 @@ impl Boundary {
         support: Support,
         pb: Real,
     ) {
-        let xc = elements.ref_centroid[e.element as usize];
-        let edge = e.p1 - e.p0;
-        let len = edge.norm();
-        let n = -perp(&edge) / len;
-        let h = 2.0 * (e.p0 - xc).dot(&n);
-        let points = GAUSS_2.map(|s| e.p0 + edge * s);
-        self.ground.push(GroundBond {
-            element: e.element,
-            support,
-            points,
-            arms: points.map(|p| p - xc),
-            k: pb / h * 0.5 * len,
-        });
+        self.ground.push(ground_bond(e, elements, support, pb));
     }
 
     /// A uniform traction `t` (Pa, fixed in space) on edge `e`. The resultant acts at the edge

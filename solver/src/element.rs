@@ -45,11 +45,9 @@ pub const FIX_Y: Fixity = 2;
 #[derive(Clone, Debug, Default)]
 pub struct Elements {
     // --- reference configuration (fixed per element) ---
-    /// Reference vertices of all elements, concatenated; element `i` owns
-    /// `vertices[vertex_start[i]..vertex_start[i + 1]]`, counter-clockwise.
-    pub vertices: Vec<Vec2>,
-    /// Offsets into `vertices`; length `len() + 1`.
-    pub vertex_start: Vec<u32>,
+    /// Reference polygon of each element, counter-clockwise (a split replaces one and appends
+    /// one; a neighbour's polygon gains the cut point as a hanging vertex).
+    pub polygons: Vec<Vec<Vec2>>,
     /// Reference centroid X_c, m.
     pub ref_centroid: Vec<Vec2>,
     /// Reference area A, m².
@@ -85,6 +83,11 @@ pub struct Elements {
     /// Corotated stress σ' = C : ε, Pa (tension positive).
     pub stress: Vec<Mat2>,
 
+    /// Size–strength factor s(L) of each element (1: no size effect).
+    pub strength: Vec<Real>,
+    /// True once the element has yielded and softened to residual strength.
+    pub softened: Vec<bool>,
+
     // --- forces of the current step ---
     /// Force on c, N/m (per unit thickness).
     pub force: Vec<Vec2>,
@@ -97,7 +100,6 @@ impl Elements {
     /// inertia scaled by `mass_scaling` (1 for physical mass).
     pub fn from_mesh(mesh: &Mesh, rho: Real, mass_scaling: Real) -> Self {
         let mut e = Self::default();
-        e.vertex_start.push(0);
         for i in 0..mesh.len() {
             e.push_polygon(&mesh.polygon(i), rho * mass_scaling);
         }
@@ -107,13 +109,9 @@ impl Elements {
     /// Appends an element at rest in its reference placement. `rho_inertial` is the density used
     /// for inertia (physical density times mass scaling). Returns its id.
     pub fn push_polygon(&mut self, poly: &[Vec2], rho_inertial: Real) -> ElementId {
-        if self.vertex_start.is_empty() {
-            self.vertex_start.push(0);
-        }
         let id = ElementId(self.ref_centroid.len() as u32);
         let props = geometry::properties(poly);
-        self.vertices.extend_from_slice(poly);
-        self.vertex_start.push(self.vertices.len() as u32);
+        self.polygons.push(poly.to_vec());
         self.ref_centroid.push(props.centroid);
         self.area.push(props.area);
         self.size.push(props.area.sqrt());
@@ -131,9 +129,42 @@ impl Elements {
         self.rotation.push(Vec2::new(1.0, 0.0));
         self.strain.push(Mat2::zeros());
         self.stress.push(Mat2::zeros());
+        self.strength.push(1.0);
+        self.softened.push(false);
         self.force.push(Vec2::zeros());
         self.gforce.push(Mat2::zeros());
         id
+    }
+
+    /// Replaces the reference geometry of element `i` by `poly` (density for inertia
+    /// `rho_inertial`), keeping its kinematic and constitutive state.
+    pub fn set_reference(&mut self, i: usize, poly: &[Vec2], rho_inertial: Real) {
+        let props = geometry::properties(poly);
+        self.polygons[i] = poly.to_vec();
+        self.ref_centroid[i] = props.centroid;
+        self.area[i] = props.area;
+        self.size[i] = props.area.sqrt();
+        self.mass[i] = rho_inertial * props.area;
+        self.inv_mass[i] = 1.0 / self.mass[i];
+        let j = props.second_moment * rho_inertial;
+        self.inertia[i] = j;
+        self.inertia_inv[i] = j.try_inverse().unwrap_or_else(Mat2::zeros);
+    }
+
+    /// Copies the kinematic and constitutive state of element `from` to `to`, as the rigid
+    /// continuation of `from`'s affine motion at `to`'s reference centroid.
+    pub fn inherit(&mut self, from: usize, parent_centroid: Vec2, to: usize) {
+        let r = self.ref_centroid[to] - parent_centroid;
+        self.c[to] = self.c[from] + self.f[from] * r;
+        self.v[to] = self.v[from] + self.fdot[from] * r;
+        self.f[to] = self.f[from];
+        self.fdot[to] = self.fdot[from];
+        self.rotation[to] = self.rotation[from];
+        self.strain[to] = self.strain[from];
+        self.stress[to] = self.stress[from];
+        self.strength[to] = self.strength[from];
+        self.softened[to] = self.softened[from];
+        self.fixity[to] = self.fixity[from];
     }
 
     /// Number of elements.
@@ -146,9 +177,17 @@ impl Elements {
         self.ref_centroid.is_empty()
     }
 
+    /// Size measure for the time step: area over longest edge (the side of a square; small for
+    /// slivers), m.
+    pub fn step_measure(&self, i: usize) -> Real {
+        let p = &self.polygons[i];
+        let longest = (0..p.len()).map(|k| (p[(k + 1) % p.len()] - p[k]).norm()).fold(0.0, Real::max);
+        if longest > 0.0 { self.area[i] / longest } else { 0.0 }
+    }
+
     /// Reference vertices of element `i`.
     pub fn ref_polygon(&self, i: usize) -> &[Vec2] {
-        &self.vertices[self.vertex_start[i] as usize..self.vertex_start[i + 1] as usize]
+        &self.polygons[i]
     }
 
     /// Current placement of material point `x_ref` (reference coordinates) of element `i`.

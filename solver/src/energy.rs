@@ -27,6 +27,11 @@ pub struct Energies {
     pub damping: Real,
     /// Energy stored in contact penalty springs (normal and tangential).
     pub contact: Real,
+    /// Energy released by fracture: the elastic energy of bonds when they break (and the change
+    /// when a split re-integrates a cut bond).
+    pub fracture: Real,
+    /// Energy dissipated by plastic flow in the elements.
+    pub plastic: Real,
     /// Energy dissipated in contact (friction), derived from the contact work:
     /// `W_indenter − W_contact→elements − contact`. Must be ≥ 0 up to the contact law's numerical
     /// error; a negative value means the contact discretisation created energy.
@@ -41,7 +46,8 @@ impl Energies {
 
     /// The balance `KE + PE + contact + D + friction − W`, constant in exact arithmetic and time.
     pub fn balance(&self) -> Real {
-        self.mechanical() + self.contact + self.damping + self.friction - self.external_work
+        self.mechanical() + self.contact + self.damping + self.friction + self.fracture + self.plastic
+            - self.external_work
     }
 }
 
@@ -56,6 +62,9 @@ pub(crate) struct Ledger {
     /// Work of contact forces on the elements, and of the indenter on the contact springs.
     pub contact_work: Real,
     pub indenter_work: Real,
+    /// Fracture energy and plastic dissipation booked so far.
+    pub fracture: Real,
+    pub plastic: Real,
     /// Balance at the first step.
     pub initial: Option<Real>,
     /// Largest magnitude seen, for relative balance errors.
@@ -104,6 +113,8 @@ impl Ledger {
                 damping: self.damping,
                 contact: p.contact_stored,
                 friction: self.indenter_work - self.contact_work - p.contact_stored,
+                fracture: self.fracture,
+                plastic: self.plastic,
             };
         }
         self.work += h * p.ext_after;

@@ -14,6 +14,7 @@ pub mod boundary;
 pub mod contact;
 pub mod element;
 pub mod energy;
+pub mod fracture;
 pub mod geometry;
 pub mod integrator;
 pub mod material;
@@ -23,6 +24,7 @@ pub mod observer;
 pub mod scene;
 pub mod simulation;
 pub mod status;
+pub mod strength;
 pub mod system;
 
 pub use bond::{BondParams, BondState, Bonds};

@@ -31,6 +31,14 @@ pub enum Halt {
         /// Mechanical energy over the energy put in.
         ratio: f64,
     },
+    /// An element met a split criterion but is already at the minimum size: the paper's stop on
+    /// "elements with near-zero area".
+    MinimumSize {
+        /// Step at which it was detected.
+        step: u64,
+        /// The element.
+        element: u32,
+    },
     /// An element inverted or its area collapsed (det F below the limit).
     Degenerate {
         /// Step at which it was detected.
@@ -47,7 +55,7 @@ impl Halt {
     pub fn status(&self) -> Status {
         match self {
             Halt::NonFinite { .. } | Halt::EnergyGrowth { .. } => Status::Diverged,
-            Halt::Degenerate { .. } => Status::Degenerate,
+            Halt::Degenerate { .. } | Halt::MinimumSize { .. } => Status::Degenerate,
         }
     }
 }
@@ -62,6 +70,10 @@ impl std::fmt::Display for Halt {
                     "energy grew to {ratio:.3e} times the input at step {step}"
                 )
             }
+            Halt::MinimumSize { step, element } => write!(
+                f,
+                "element {element} meets a split criterion at the minimum size at step {step}"
+            ),
             Halt::Degenerate { step, element, det } => {
                 write!(
                     f,

@@ -55,6 +55,11 @@ pub struct System {
     pub steps: u64,
     /// Wall time per stage.
     pub timings: StageTimes,
+    /// Failure model (none: the ice never breaks).
+    pub failure: Option<crate::fracture::Failure>,
+    /// Smallest `A / longest edge` over the elements when the time step was estimated; splits
+    /// that make smaller elements shrink the step in proportion.
+    step_size_measure: Real,
     dt: Option<Real>,
     omega_max: Option<Real>,
     ledger: Ledger,
@@ -89,6 +94,8 @@ impl System {
             time: 0.0,
             steps: 0,
             timings: StageTimes::default(),
+            failure: None,
+            step_size_measure: 0.0,
             dt: None,
             omega_max: None,
             ledger: Ledger::default(),
@@ -147,6 +154,7 @@ impl System {
         if let Some(dt) = self.dt {
             return dt;
         }
+        self.step_size_measure = (0..self.elements.len()).map(|i| self.elements.step_measure(i)).fold(Real::INFINITY, Real::min);
         let dt = match self.integrator.time_step {
             Some(dt) => dt,
             None => {
@@ -170,6 +178,26 @@ impl System {
             }
         };
         if w > 0.0 { 2.0 / w } else { Real::INFINITY }
+    }
+
+    /// Called for each element a split creates or changes: if it is smaller (by `A / longest
+    /// edge`) than any element was when the step was estimated, the step shrinks in proportion
+    /// (the critical step of the bonded assembly scales with the element size).
+    pub(crate) fn note_new_element(&mut self, i: usize) {
+        let m = self.elements.step_measure(i);
+        if let Some(dt) = self.dt.as_mut()
+            && self.integrator.time_step.is_none()
+            && m < self.step_size_measure
+            && self.step_size_measure > 0.0
+        {
+            *dt *= m / self.step_size_measure;
+            self.step_size_measure = m;
+        }
+    }
+
+    /// Books energy that fracture took out of the bonds, J/m.
+    pub(crate) fn book_fracture_energy(&mut self, e: Real) {
+        self.ledger.fracture += e;
     }
 
     /// Energies at the last completed step.
@@ -232,10 +260,17 @@ impl System {
         let el = &mut self.elements;
         el.force.fill(Vec2::zeros());
         el.gforce.fill(Mat2::zeros());
-        let mut pe_bonds = if full {
-            self.bonds.accumulate_forces::<true>(el)
-        } else {
-            self.bonds.accumulate_forces::<false>(el)
+        let (check_bonds, check_splits) = self
+            .failure
+            .as_ref()
+            .map_or((false, false), |f| (f.params.bonds, f.params.splits));
+        let mut breaks: Vec<u32> = Vec::new();
+        let mut splits: Vec<(u32, crate::fracture::SplitMode, Vec2, Vec2)> = Vec::new();
+        let mut pe_bonds = match (full, check_bonds) {
+            (true, false) => self.bonds.accumulate_forces::<true>(el),
+            (false, false) => self.bonds.accumulate_forces::<false>(el),
+            (true, true) => self.bonds.accumulate_forces_with_failure::<true>(el, &mut breaks),
+            (false, true) => self.bonds.accumulate_forces_with_failure::<false>(el, &mut breaks),
         };
         pe_bonds += self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
@@ -252,6 +287,7 @@ impl System {
         }
 
         let t2 = std::time::Instant::now();
+        let strengths = self.failure.as_ref().map(|f| f.strengths);
         let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
         let damping = self.integrator.damping;
         let damped = !matches!(damping, Damping::None);
@@ -279,6 +315,13 @@ impl System {
             el.rotation[i] = Vec2::new(cs, sn);
             el.strain[i] = eps;
             el.stress[i] = sigma;
+            if check_splits
+                && let Some(st) = strengths
+                && let Some((mode, d1, d2)) = crate::fracture::split_check(&sigma, el.strength[i], &st)
+            {
+                let r = rot(Vec2::new(cs, sn));
+                splits.push((i as u32, mode, r * d1, r * d2));
+            }
 
             let fc = el.force[i];
             let g = el.gforce[i] - rot(Vec2::new(cs, sn)) * sigma * area;
@@ -366,6 +409,12 @@ impl System {
         self.steps += 1;
         if full {
             self.check_health()?;
+        }
+        if let Some(element) = self.apply_fracture(&breaks, &splits) {
+            return Err(Halt::MinimumSize {
+                step: self.steps,
+                element,
+            });
         }
         match degenerate {
             Some((element, det)) => Err(self.classify_degenerate(element, det)),
