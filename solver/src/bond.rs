@@ -68,6 +68,8 @@ pub struct Bonds {
     pub arm_b: Vec<Vec2>,
     /// Reference edge vector `p1 − p0`, m.
     pub edge: Vec<Vec2>,
+    /// Reference end points `[p0, p1]` (exact mesh vertices, a's CCW order), m.
+    pub ends: Vec<[Vec2; 2]>,
     /// Normal distance between the reference centroids, h, m.
     pub h: Vec<Real>,
     /// Normal stiffness per Gauss point, `(p_b / h) · L / 2`, N/m².
@@ -102,7 +104,12 @@ pub struct BondTraction {
 impl Bonds {
     /// Bonds on the shared edges of a mesh whose elements are `elements`, with penalty
     /// `penalty_factor · young` Pa.
-    pub fn from_edges(edges: &[SharedEdge], elements: &Elements, params: &BondParams, young: Real) -> Self {
+    pub fn from_edges(
+        edges: &[SharedEdge],
+        elements: &Elements,
+        params: &BondParams,
+        young: Real,
+    ) -> Self {
         let mut bonds = Self {
             penalty: params.penalty_factor * young,
             shear_ratio: params.shear_ratio,
@@ -121,6 +128,7 @@ impl Bonds {
         self.arm_a.push(Vec2::zeros());
         self.arm_b.push(Vec2::zeros());
         self.edge.push(Vec2::zeros());
+        self.ends.push([Vec2::zeros(); 2]);
         self.h.push(0.0);
         self.kn.push(0.0);
         self.ks.push(0.0);
@@ -150,20 +158,20 @@ impl Bonds {
         self.arm_a[k] = mid - xa;
         self.arm_b[k] = mid - xb;
         self.edge[k] = edge;
+        self.ends[k] = [e.p0, e.p1];
         self.h[k] = h;
         self.kn[k] = self.penalty / h * 0.5 * len;
         self.ks[k] = self.penalty * self.shear_ratio / h * 0.5 * len;
     }
 
     /// The edge of bond `k` as a shared edge (reference end points, a's CCW order).
-    pub fn shared_edge(&self, k: usize, elements: &Elements) -> SharedEdge {
-        let a = self.a[k] as usize;
-        let p0 = elements.ref_centroid[a] + self.arm_a[k] - 0.5 * self.edge[k];
+    pub fn shared_edge(&self, k: usize) -> SharedEdge {
+        let [p0, p1] = self.ends[k];
         SharedEdge {
             a: self.a[k],
             b: self.b[k],
             p0,
-            p1: p0 + self.edge[k],
+            p1,
         }
     }
 
@@ -224,7 +232,11 @@ impl Bonds {
     /// tension) at both Gauss points of every intact bond: it breaks when `t_n > T` or
     /// `|t_s| > c + μ max(−t_n, 0)`. Breaking bonds are pushed to `breaks` (by index order); their
     /// state is left for the caller to change after the step.
-    pub fn accumulate_forces_with_failure<const ENERGY: bool>(&self, el: &mut Elements, breaks: &mut Vec<u32>) -> Real {
+    pub fn accumulate_forces_with_failure<const ENERGY: bool>(
+        &self,
+        el: &mut Elements,
+        breaks: &mut Vec<u32>,
+    ) -> Real {
         if self.shear_ratio == 1.0 {
             self.accumulate::<ENERGY, true, true>(el, breaks)
         } else {
@@ -287,7 +299,9 @@ impl Bonds {
                 for g in [gm + half_spread, gm - half_spread] {
                     let tn = kfn * (g.x * s.y - g.y * s.x);
                     let ts = kfs * g.dot(&s);
-                    if tn > self.tension_limit[k] || ts.abs() > self.cohesion_limit[k] + self.friction * (-tn).max(0.0) {
+                    if tn > self.tension_limit[k]
+                        || ts.abs() > self.cohesion_limit[k] + self.friction * (-tn).max(0.0)
+                    {
                         breaks.push(k as u32);
                         break;
                     }

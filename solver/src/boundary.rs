@@ -55,7 +55,12 @@ pub struct PointLoad {
 }
 
 /// A ground bond on edge `e` with penalty `pb` Pa.
-pub fn ground_bond(e: &BoundaryEdge, elements: &Elements, support: Support, pb: Real) -> GroundBond {
+pub fn ground_bond(
+    e: &BoundaryEdge,
+    elements: &Elements,
+    support: Support,
+    pb: Real,
+) -> GroundBond {
     let xc = elements.ref_centroid[e.element as usize];
     let edge = e.p1 - e.p0;
     let len = edge.norm();

@@ -181,8 +181,14 @@ impl Elements {
     /// slivers), m.
     pub fn step_measure(&self, i: usize) -> Real {
         let p = &self.polygons[i];
-        let longest = (0..p.len()).map(|k| (p[(k + 1) % p.len()] - p[k]).norm()).fold(0.0, Real::max);
-        if longest > 0.0 { self.area[i] / longest } else { 0.0 }
+        let longest = (0..p.len())
+            .map(|k| (p[(k + 1) % p.len()] - p[k]).norm())
+            .fold(0.0, Real::max);
+        if longest > 0.0 {
+            self.area[i] / longest
+        } else {
+            0.0
+        }
     }
 
     /// Reference vertices of element `i`.

@@ -46,7 +46,12 @@ impl Energies {
 
     /// The balance `KE + PE + contact + D + friction − W`, constant in exact arithmetic and time.
     pub fn balance(&self) -> Real {
-        self.mechanical() + self.contact + self.damping + self.friction + self.fracture + self.plastic
+        self.mechanical()
+            + self.contact
+            + self.damping
+            + self.friction
+            + self.fracture
+            + self.plastic
             - self.external_work
     }
 }

@@ -66,9 +66,24 @@ impl Default for FailureParams {
 impl FailureParams {
     /// Checks the parameters; the error names the field.
     pub fn validate(&self) -> Result<(), InvalidField> {
-        check("min_area_fraction", self.min_area_fraction, |v| (0.0..0.5).contains(&v), "a fraction in [0, 0.5)")?;
-        check("min_size_fraction", self.min_size_fraction, |v| (0.0..1.0).contains(&v), "a fraction in [0, 1)")?;
-        check("min_angle_deg", self.min_angle_deg, |v| (0.0..60.0).contains(&v), "an angle in [0, 60) degrees")
+        check(
+            "min_area_fraction",
+            self.min_area_fraction,
+            |v| (0.0..0.5).contains(&v),
+            "a fraction in [0, 0.5)",
+        )?;
+        check(
+            "min_size_fraction",
+            self.min_size_fraction,
+            |v| (0.0..1.0).contains(&v),
+            "a fraction in [0, 1)",
+        )?;
+        check(
+            "min_angle_deg",
+            self.min_angle_deg,
+            |v| (0.0..60.0).contains(&v),
+            "an angle in [0, 60) degrees",
+        )
     }
 }
 
@@ -151,7 +166,12 @@ pub fn split_check(sigma: &Mat2, factor: Real, st: &Strengths) -> Option<(SplitM
     let (s1, s3) = (-sb, -sa);
     if s1 > factor * st.ucs() + s3 * st.passive() {
         let beta = std::f64::consts::FRAC_PI_4 - 0.5 * st.friction;
-        let rot = |a: Real| Vec2::new(dir_b.x * a.cos() - dir_b.y * a.sin(), dir_b.x * a.sin() + dir_b.y * a.cos());
+        let rot = |a: Real| {
+            Vec2::new(
+                dir_b.x * a.cos() - dir_b.y * a.sin(),
+                dir_b.x * a.sin() + dir_b.y * a.cos(),
+            )
+        };
         return Some((SplitMode::Shear, rot(beta), rot(-beta)));
     }
     None
@@ -159,8 +179,18 @@ pub fn split_check(sigma: &Mat2, factor: Real, st: &Strengths) -> Option<(SplitM
 
 impl System {
     /// Installs failure with the given peak strengths and size effect; sets the bond limits.
-    pub fn enable_failure(&mut self, params: FailureParams, strengths: Strengths, strength: StrengthSpec) {
-        let h_min = self.elements.size.iter().copied().fold(Real::INFINITY, Real::min);
+    pub fn enable_failure(
+        &mut self,
+        params: FailureParams,
+        strengths: Strengths,
+        strength: StrengthSpec,
+    ) {
+        let h_min = self
+            .elements
+            .size
+            .iter()
+            .copied()
+            .fold(Real::INFINITY, Real::min);
         let min_area = (params.min_size_fraction * h_min).powi(2);
         self.bonds.friction = strengths.friction.tan();
         self.failure = Some(Failure {
@@ -176,7 +206,9 @@ impl System {
     /// Recomputes every element's size factor s(L) and every bond's limits from the current
     /// geometry (and fragments, for the fragment size measure).
     pub fn update_strengths(&mut self) {
-        let Some(f) = self.failure.as_ref() else { return };
+        let Some(f) = self.failure.as_ref() else {
+            return;
+        };
         let n = self.elements.len();
         let lengths: Vec<Real> = match f.strength.measure {
             SizeMeasure::Element => self.elements.size.clone(),
@@ -198,7 +230,9 @@ impl System {
             (Real::INFINITY, Real::INFINITY)
         };
         for k in 0..self.bonds.len() {
-            let s = 0.5 * (self.elements.strength[self.bonds.a[k] as usize] + self.elements.strength[self.bonds.b[k] as usize]);
+            let s = 0.5
+                * (self.elements.strength[self.bonds.a[k] as usize]
+                    + self.elements.strength[self.bonds.b[k] as usize]);
             self.bonds.tension_limit[k] = s * t;
             self.bonds.cohesion_limit[k] = s * c;
         }
@@ -207,7 +241,11 @@ impl System {
     /// Applies the failures found in a step: breaks `breaks`, then splits `splits` (each with its
     /// two candidate line directions in the current frame). Returns an element that should split
     /// but cannot (the degenerate stop), if any and if the stop is enabled.
-    pub fn apply_fracture(&mut self, breaks: &[u32], splits: &[(u32, SplitMode, Vec2, Vec2)]) -> Option<u32> {
+    pub fn apply_fracture(
+        &mut self,
+        breaks: &[u32],
+        splits: &[(u32, SplitMode, Vec2, Vec2)],
+    ) -> Option<u32> {
         if breaks.is_empty() && splits.is_empty() {
             return None;
         }
@@ -240,7 +278,10 @@ impl System {
         // Energy that left the bonds (broken bonds, re-integrated pieces) is fracture energy.
         let after = self.bond_energy();
         self.book_fracture_energy(before - after);
-        let stop = self.failure.as_ref().is_some_and(|f| f.params.stop_at_minimum);
+        let stop = self
+            .failure
+            .as_ref()
+            .is_some_and(|f| f.params.stop_at_minimum);
         if stop { stuck } else { None }
     }
 
@@ -254,8 +295,14 @@ impl System {
     /// Splits element `i` through its centroid along the better of two current-frame directions.
     /// Returns false if the guards refuse it.
     fn split(&mut self, i: usize, d1: Vec2, d2: Vec2) -> bool {
-        let Some(f) = self.failure.as_ref() else { return false };
-        let (min_area, min_frac, min_angle) = (f.min_area, f.params.min_area_fraction, f.params.min_angle_deg.to_radians());
+        let Some(f) = self.failure.as_ref() else {
+            return false;
+        };
+        let (min_area, min_frac, min_angle) = (
+            f.min_area,
+            f.params.min_area_fraction,
+            f.params.min_angle_deg.to_radians(),
+        );
         let el = &self.elements;
         let poly = el.ref_polygon(i).to_vec();
         let parent_area = el.area[i];
@@ -267,7 +314,9 @@ impl System {
             if dr.norm() == 0.0 {
                 continue;
             }
-            let Some((p1, p2)) = geometry::split_through_centroid(&poly, dr) else { continue };
+            let Some((p1, p2)) = geometry::split_through_centroid(&poly, dr) else {
+                continue;
+            };
             let (a1, a2) = (geometry::signed_area(&p1), geometry::signed_area(&p2));
             let ok = a1.min(a2) >= min_area.max(min_frac * parent_area)
                 && geometry::min_interior_angle(&p1) >= min_angle
@@ -277,12 +326,14 @@ impl System {
                 best = Some((p1, p2, dr, balance));
             }
         }
-        let Some((p1, p2, dr, _)) = best else { return false };
+        let Some((p1, p2, dr, _)) = best else {
+            return false;
+        };
         let xc = el.ref_centroid[i];
         // The parent's bonded edges, read before its reference geometry changes.
         let parent_bonds: Vec<(usize, SharedEdge)> = (0..self.bonds.len())
             .filter(|&k| self.bonds.a[k] as usize == i || self.bonds.b[k] as usize == i)
-            .map(|k| (k, self.bonds.shared_edge(k, el)))
+            .map(|k| (k, self.bonds.shared_edge(k)))
             .collect();
         let rho = el.mass[i] / el.area[i];
         let normal = perp(&dr).normalize(); // first piece: (x − xc)·normal ≤ 0 (right of dr)
@@ -322,7 +373,9 @@ impl System {
                     self.bonds.reset(k, &e, &self.elements);
                 }
                 None => {
-                    let Some(x) = cut_point(&cut, &e.p0, &e.p1) else { continue };
+                    let Some(x) = cut_point(&cut, &e.p0, &e.p1) else {
+                        continue;
+                    };
                     let other = if a == i { b } else { a };
                     insert_vertex(&mut self.elements.polygons[other], &e.p0, &e.p1, x);
                     let (c0, c1) = if side(&e.p0) <= 0.0 { (i, j) } else { (j, i) };
@@ -330,7 +383,11 @@ impl System {
                     let mut second = SharedEdge { p0: x, ..e };
                     assign(&mut first, c0);
                     assign(&mut second, c1);
-                    let (state, tl, cl) = (self.bonds.state[k], self.bonds.tension_limit[k], self.bonds.cohesion_limit[k]);
+                    let (state, tl, cl) = (
+                        self.bonds.state[k],
+                        self.bonds.tension_limit[k],
+                        self.bonds.cohesion_limit[k],
+                    );
                     self.bonds.reset(k, &first, &self.elements);
                     self.bonds.push(&second, &self.elements);
                     let n = self.bonds.len() - 1;
@@ -350,11 +407,17 @@ impl System {
             }
             let [p0, p1] = g.edge;
             let support: Support = g.support;
-            let edge = |el: usize, p0: Vec2, p1: Vec2| BoundaryEdge { element: el as u32, p0, p1 };
+            let edge = |el: usize, p0: Vec2, p1: Vec2| BoundaryEdge {
+                element: el as u32,
+                p0,
+                p1,
+            };
             match owner(&p0, &p1) {
                 Some(child) => *g = ground_bond(&edge(child, p0, p1), &self.elements, support, pb),
                 None => {
-                    let Some(x) = cut_point(&cut, &p0, &p1) else { continue };
+                    let Some(x) = cut_point(&cut, &p0, &p1) else {
+                        continue;
+                    };
                     let (c0, c1) = if side(&p0) <= 0.0 { (i, j) } else { (j, i) };
                     *g = ground_bond(&edge(c0, p0, x), &self.elements, support, pb);
                     extra.push(ground_bond(&edge(c1, x, p1), &self.elements, support, pb));
@@ -376,8 +439,7 @@ impl System {
             if a != e && b != e {
                 continue;
             }
-            let p0 = self.elements.ref_centroid[a] + self.bonds.arm_a[k] - 0.5 * self.bonds.edge[k];
-            let p1 = p0 + self.bonds.edge[k];
+            let [p0, p1] = self.bonds.ends[k];
             self.bonds.edge_index[k] = [
                 edge_index_of(self.elements.ref_polygon(a), p0, p1),
                 edge_index_of(self.elements.ref_polygon(b), p1, p0),
@@ -398,7 +460,10 @@ fn cut_point(cut: &[Vec2], p0: &Vec2, p1: &Vec2) -> Option<Vec2> {
             t > 0.0 && t < 1.0 && off <= 1e-9 * len2.sqrt()
         })
         .min_by(|x, y| {
-            let (dx, dy) = (crate::math::cross(&e, &(x - p0)).abs(), crate::math::cross(&e, &(y - p0)).abs());
+            let (dx, dy) = (
+                crate::math::cross(&e, &(x - p0)).abs(),
+                crate::math::cross(&e, &(y - p0)).abs(),
+            );
             dx.total_cmp(&dy)
         })
 }

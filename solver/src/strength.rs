@@ -59,14 +59,26 @@ impl SizeStrength {
         match self {
             SizeStrength::Constant => 1.0,
             SizeStrength::Exponential { l0, rate, cap } => {
-                if l >= *l0 { 1.0 } else { (rate * (l0 - l)).exp().min(*cap) }
+                if l >= *l0 {
+                    1.0
+                } else {
+                    (rate * (l0 - l)).exp().min(*cap)
+                }
             }
             SizeStrength::Power { l0, exponent, cap } => {
-                if l >= *l0 { 1.0 } else { (l0 / l.max(1e-12)).powf(*exponent).min(*cap) }
+                if l >= *l0 {
+                    1.0
+                } else {
+                    (l0 / l.max(1e-12)).powf(*exponent).min(*cap)
+                }
             }
             SizeStrength::Table { points } => {
-                let Some(first) = points.first() else { return 1.0 };
-                let Some(last) = points.last() else { return 1.0 };
+                let Some(first) = points.first() else {
+                    return 1.0;
+                };
+                let Some(last) = points.last() else {
+                    return 1.0;
+                };
                 if l <= first[0] {
                     return first[1];
                 }
@@ -104,7 +116,12 @@ impl SizeStrength {
                     });
                 }
                 for w in points.windows(2) {
-                    check("points", w[1][0], |v| v > w[0][0], "sizes strictly increasing")?;
+                    check(
+                        "points",
+                        w[1][0],
+                        |v| v > w[0][0],
+                        "sizes strictly increasing",
+                    )?;
                 }
                 for p in points {
                     check("points", p[0], |v| v > 0.0, "positive sizes in m")?;

@@ -154,7 +154,9 @@ impl System {
         if let Some(dt) = self.dt {
             return dt;
         }
-        self.step_size_measure = (0..self.elements.len()).map(|i| self.elements.step_measure(i)).fold(Real::INFINITY, Real::min);
+        self.step_size_measure = (0..self.elements.len())
+            .map(|i| self.elements.step_measure(i))
+            .fold(Real::INFINITY, Real::min);
         let dt = match self.integrator.time_step {
             Some(dt) => dt,
             None => {
@@ -269,8 +271,12 @@ impl System {
         let mut pe_bonds = match (full, check_bonds) {
             (true, false) => self.bonds.accumulate_forces::<true>(el),
             (false, false) => self.bonds.accumulate_forces::<false>(el),
-            (true, true) => self.bonds.accumulate_forces_with_failure::<true>(el, &mut breaks),
-            (false, true) => self.bonds.accumulate_forces_with_failure::<false>(el, &mut breaks),
+            (true, true) => self
+                .bonds
+                .accumulate_forces_with_failure::<true>(el, &mut breaks),
+            (false, true) => self
+                .bonds
+                .accumulate_forces_with_failure::<false>(el, &mut breaks),
         };
         pe_bonds += self.boundary.accumulate_ground_forces(el);
         self.boundary.accumulate_loads(el, self.load_scale);
@@ -317,7 +323,8 @@ impl System {
             el.stress[i] = sigma;
             if check_splits
                 && let Some(st) = strengths
-                && let Some((mode, d1, d2)) = crate::fracture::split_check(&sigma, el.strength[i], &st)
+                && let Some((mode, d1, d2)) =
+                    crate::fracture::split_check(&sigma, el.strength[i], &st)
             {
                 let r = rot(Vec2::new(cs, sn));
                 splits.push((i as u32, mode, r * d1, r * d2));
