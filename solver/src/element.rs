@@ -87,6 +87,8 @@ pub struct Elements {
     pub strength: Vec<Real>,
     /// True once the element has yielded and softened to residual strength.
     pub softened: Vec<bool>,
+    /// Plastic state (plastic strain, softening, dissipation).
+    pub plastic: Vec<crate::material::PlasticState>,
 
     // --- forces of the current step ---
     /// Force on c, N/m (per unit thickness).
@@ -131,6 +133,7 @@ impl Elements {
         self.stress.push(Mat2::zeros());
         self.strength.push(1.0);
         self.softened.push(false);
+        self.plastic.push(crate::material::PlasticState::default());
         self.force.push(Vec2::zeros());
         self.gforce.push(Mat2::zeros());
         id
@@ -164,6 +167,7 @@ impl Elements {
         self.stress[to] = self.stress[from];
         self.strength[to] = self.strength[from];
         self.softened[to] = self.softened[from];
+        self.plastic[to] = self.plastic[from];
         self.fixity[to] = self.fixity[from];
     }
 

@@ -56,6 +56,10 @@ pub struct HistoryRow {
     pub splits: u64,
     /// Fragments (connected clusters of intact bonds).
     pub fragments: u64,
+    /// Mean area of the fragments other than the largest (the intact body), m².
+    pub fragment_area_mean: Real,
+    /// Largest area of the fragments other than the largest, m².
+    pub fragment_area_max: Real,
     /// Kinetic energy, J/m.
     pub kinetic: Real,
     /// Elastic energy of elements and bonds, J/m.

@@ -44,6 +44,9 @@ pub fn check(
 }
 
 use crate::bond::BondParams;
+use crate::fracture::{FailureParams, Strengths};
+use crate::material::Plastic;
+use crate::strength::StrengthSpec;
 use crate::contact::ContactParams;
 use crate::integrator::IntegratorParams;
 use crate::material::Elastic;
@@ -142,6 +145,25 @@ impl Default for RunSpec {
     }
 }
 
+/// Which physics a scene models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelSpec {
+    /// Viscoplastic Mohr–Coulomb blocks with softening (default: true); false: linear elastic.
+    pub plasticity: bool,
+    /// Fragmentation: bonds break and elements split (default: true).
+    pub failure: bool,
+}
+
+impl Default for ModelSpec {
+    fn default() -> Self {
+        Self {
+            plasticity: true,
+            failure: true,
+        }
+    }
+}
+
 /// One indentation case: geometry, materials, mesh, loading, numerics and stop rules. Every field
 /// has a documented default equal to the paper's parameters where the paper gives one.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -151,8 +173,16 @@ pub struct Scene {
     pub layer: Layer,
     /// The indenter.
     pub indenter: IndenterSpec,
+    /// Which physics is on.
+    pub model: ModelSpec,
     /// Elastic constants of the ice.
     pub material: Elastic,
+    /// Viscoplastic Mohr–Coulomb law with softening (the paper's §2.1 values).
+    pub plastic: Plastic,
+    /// Fragmentation controls.
+    pub failure: FailureParams,
+    /// Size–strength curve and size measure.
+    pub strength: StrengthSpec,
     /// Bond law (the intact mesh lines).
     pub bond: BondParams,
     /// Contact between fragments.
@@ -185,6 +215,24 @@ impl Scene {
 
     /// Names of the presets.
     pub const PRESETS: [&'static str; 3] = ["paper-b1.0", "paper-b0.6", "paper-b0.2"];
+
+    /// The peak strengths the failure criteria use (those of the plastic law).
+    pub fn strengths(&self) -> Strengths {
+        Strengths {
+            cohesion: self.plastic.cohesion,
+            friction: self.plastic.friction_deg.to_radians(),
+            tension: self.plastic.tension,
+        }
+    }
+
+    /// An elastic variant of this scene: no plasticity, no failure.
+    pub fn elastic(mut self) -> Self {
+        self.model = ModelSpec {
+            plasticity: false,
+            failure: false,
+        };
+        self
+    }
 
     /// The quadtree spec of this scene's mesh.
     pub fn quadtree(&self) -> QuadtreeSpec {
@@ -237,6 +285,9 @@ impl Scene {
             "a positive penalty in Pa",
         )?;
         self.material.validate().map_err(|e| e.within("material"))?;
+        self.plastic.validate().map_err(|e| e.within("plastic"))?;
+        self.failure.validate().map_err(|e| e.within("failure"))?;
+        self.strength.curve.validate().map_err(|e| e.within("strength.curve"))?;
         check(
             "bond.penalty_factor",
             self.bond.penalty_factor,

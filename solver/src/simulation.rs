@@ -102,6 +102,12 @@ impl Simulation {
             stiffness: scene.indenter.stiffness,
         };
         system.enable_contact(scene.contact, Some(indenter));
+        if scene.model.plasticity {
+            system.plasticity = Some(scene.plastic);
+        }
+        if scene.model.failure {
+            system.enable_failure(scene.failure, scene.strengths(), scene.strength.clone());
+        }
         Ok(Self {
             scene: scene.clone(),
             system,
@@ -142,7 +148,7 @@ impl Simulation {
             penetration: self.penetration(),
             polygons: (0..n).map(|i| el.current_polygon(i)).collect(),
             fragment: fragments(n, &self.system.bonds).0,
-            softened: vec![false; n],
+            softened: el.softened.clone(),
             stress: (0..n)
                 .map(|i| {
                     let s = el.global_stress(i);
@@ -172,6 +178,12 @@ impl Simulation {
             .iter()
             .filter(|s| **s != BondState::Intact)
             .count() as u64;
+        let splits = sys
+            .failure
+            .as_ref()
+            .map_or(0, |f| f.counts.shear_splits + f.counts.tension_splits);
+        let (ids, count) = fragments(sys.elements.len(), &sys.bonds);
+        let (frag_mean, frag_max) = fragment_sizes(&ids, count, &sys.elements.area);
         HistoryRow {
             time: sys.time,
             penetration: self.penetration(),
@@ -179,8 +191,10 @@ impl Simulation {
             pressure: force / (0.5 * self.scene.indenter.width),
             contact_length,
             bonds_broken: broken,
-            splits: 0,
-            fragments: fragments(sys.elements.len(), &sys.bonds).1 as u64,
+            splits,
+            fragments: count as u64,
+            fragment_area_mean: frag_mean,
+            fragment_area_max: frag_max,
             kinetic: e.kinetic,
             elastic: e.elastic_elements + e.elastic_bonds,
             contact: e.contact,
@@ -218,7 +232,7 @@ impl Simulation {
             if let Err(halt) = self.system.step() {
                 status = halt.status();
                 reason = Some(halt.to_string());
-                if let Halt::Degenerate { .. } = halt {
+                if let Halt::Degenerate { .. } | Halt::MinimumSize { .. } = halt {
                     // The state is still finite: record where it stopped.
                     history.push(self.row());
                 }
@@ -334,4 +348,19 @@ pub fn fragments(n: usize, bonds: &crate::bond::Bonds) -> (Vec<u32>, usize) {
         })
         .collect();
     (out, count as usize)
+}
+
+/// Mean and largest area of the fragments other than the largest one (the intact body), m²;
+/// zeros when there is only one.
+pub fn fragment_sizes(ids: &[u32], count: usize, area: &[Real]) -> (Real, Real) {
+    if count < 2 {
+        return (0.0, 0.0);
+    }
+    let mut a = vec![0.0; count];
+    for (i, &f) in ids.iter().enumerate() {
+        a[f as usize] += area[i];
+    }
+    a.sort_by(|x, y| y.total_cmp(x));
+    let rest = &a[1..];
+    (rest.iter().sum::<Real>() / rest.len() as Real, rest[0])
 }

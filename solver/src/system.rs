@@ -57,6 +57,8 @@ pub struct System {
     pub timings: StageTimes,
     /// Failure model (none: the ice never breaks).
     pub failure: Option<crate::fracture::Failure>,
+    /// Viscoplastic law of the elements (none: linear elastic).
+    pub plasticity: Option<crate::material::Plastic>,
     /// Smallest `A / longest edge` over the elements when the time step was estimated; splits
     /// that make smaller elements shrink the step in proportion.
     step_size_measure: Real,
@@ -95,6 +97,7 @@ impl System {
             steps: 0,
             timings: StageTimes::default(),
             failure: None,
+            plasticity: None,
             step_size_measure: 0.0,
             dt: None,
             omega_max: None,
@@ -294,6 +297,9 @@ impl System {
 
         let t2 = std::time::Instant::now();
         let strengths = self.failure.as_ref().map(|f| f.strengths);
+        let plasticity = self.plasticity;
+        let material = self.material;
+        let mut plastic_dissipation = 0.0;
         let (lambda, two_mu) = (self.material.lambda(), 2.0 * self.material.shear_modulus());
         let damping = self.integrator.damping;
         let damped = !matches!(damping, Damping::None);
@@ -307,16 +313,29 @@ impl System {
             }
             let (cs, sn, u) = crate::math::polar(&f);
             let eps = u - Mat2::identity();
-            let tr = lambda * (eps.m11 + eps.m22);
-            let sigma = Mat2::new(
-                tr + two_mu * eps.m11,
-                two_mu * eps.m12,
-                two_mu * eps.m21,
-                tr + two_mu * eps.m22,
-            );
             let area = el.area[i];
+            // Elastic trial stress (the stress itself for the elastic law); failure checks use it,
+            // so an element that yields and softens in this step can still split.
+            let eps_e = eps - el.plastic[i].plastic_strain;
+            let tr = lambda * (eps_e.m11 + eps_e.m22);
+            let trial = Mat2::new(
+                tr + two_mu * eps_e.m11,
+                two_mu * eps_e.m12,
+                two_mu * eps_e.m21,
+                tr + two_mu * eps_e.m22,
+            );
+            let sigma = match plasticity.as_ref() {
+                None => trial,
+                Some(p) => {
+                    let s = p.update(&material, &eps, dt, el.strength[i], &mut el.plastic[i]);
+                    el.softened[i] = el.plastic[i].softened;
+                    s
+                }
+            };
             if full {
-                pe_el += 0.5 * area * ddot(&sigma, &eps);
+                let st = &el.plastic[i];
+                pe_el += 0.5 * area * ddot(&sigma, &(eps - st.plastic_strain));
+                plastic_dissipation += area * st.dissipation;
             }
             el.rotation[i] = Vec2::new(cs, sn);
             el.strain[i] = eps;
@@ -324,7 +343,7 @@ impl System {
             if check_splits
                 && let Some(st) = strengths
                 && let Some((mode, d1, d2)) =
-                    crate::fracture::split_check(&sigma, el.strength[i], &st)
+                    crate::fracture::split_check(&trial, el.strength[i], &st)
             {
                 let r = rot(Vec2::new(cs, sn));
                 splits.push((i as u32, mode, r * d1, r * d2));
@@ -395,6 +414,9 @@ impl System {
             if let Some(ind) = c.indenter.as_mut() {
                 ind.bottom -= ind.velocity * dt;
             }
+        }
+        if full {
+            self.ledger.plastic = plastic_dissipation;
         }
         self.ledger.book(
             dt,
@@ -552,8 +574,10 @@ pub fn internal_forces(el: &mut Elements, material: &Elastic) -> Real {
     for i in 0..el.len() {
         let (cs, sn, u) = crate::math::polar(&el.f[i]);
         let eps = u - Mat2::identity();
-        let sigma = material.stress(&eps);
-        energy += 0.5 * el.area[i] * ddot(&sigma, &eps);
+        // The stress of the current plastic state (no plastic update: nothing advances here).
+        let eps_e = eps - el.plastic[i].plastic_strain;
+        let sigma = material.stress(&eps_e);
+        energy += 0.5 * el.area[i] * ddot(&sigma, &eps_e);
         el.rotation[i] = Vec2::new(cs, sn);
         el.strain[i] = eps;
         el.stress[i] = sigma;

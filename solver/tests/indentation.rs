@@ -16,7 +16,7 @@ use std::sync::OnceLock;
 /// With the default fine zone (3 b = 1.5 m) the mesh under and around the indenter is the paper's;
 /// only the graded far field is smaller, and elastic waves cross it in a couple of milliseconds.
 fn small_layer(side: Real, density: Real) -> Scene {
-    let mut scene = Scene::paper(1.0);
+    let mut scene = Scene::paper(1.0).elastic();
     scene.layer.thickness = side;
     scene.layer.half_width = side;
     scene.mesh.density = density;
@@ -51,7 +51,7 @@ fn row_values(r: &HistoryRow) -> [Real; 12] {
 /// smooth penalty indenter neither creates nor destroys more than 1% of the work it does.
 #[test]
 fn paper_scene_elastic_run_closes_energy_balance() {
-    let mut scene = Scene::paper(1.0);
+    let mut scene = Scene::paper(1.0).elastic();
     scene.run.end_time = 0.05;
     let mut sim = Simulation::new(&scene).unwrap();
     let out = sim.run(&mut Silent);
@@ -311,7 +311,7 @@ fn elastic_force_penetration_converges_with_mesh() {
         100.0 * (k[1] / extrapolated - 1.0),
         100.0 * (k[2] / extrapolated - 1.0)
     );
-    let scene = Scene::paper(1.0);
+    let scene = Scene::paper(1.0).elastic();
     let m = scene.material.p_wave_modulus();
     let pb = scene.bond.penalty_factor * scene.material.young;
     let bound = m / (m + pb);
