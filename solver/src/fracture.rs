@@ -273,7 +273,11 @@ impl System {
         }
         self.update_strengths();
         if let Some(c) = self.contacts.as_mut() {
-            c.rebuild_neighbours(&self.elements, &self.bonds);
+            if splits.is_empty() {
+                c.bonds_broken(breaks, &self.bonds);
+            } else {
+                c.rebuild_neighbours(&self.elements, &self.bonds);
+            }
         }
         // Energy that left the bonds (broken bonds, re-integrated pieces) is fracture energy.
         let after = self.bond_energy();

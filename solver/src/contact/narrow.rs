@@ -24,6 +24,31 @@ use crate::element::Elements;
 use crate::geometry::Aabb;
 use crate::math::{Real, Vec2, outer, perp};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A fast, deterministic hasher for small integer keys (the Fx multiply-rotate hash). Contact
+/// history is looked up for every contact point every step; SipHash cost more than the geometry.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FxHasher(u64);
+
+impl Hasher for FxHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
 /// The rigid, flat indenter of the half model: the box `[0, b] × [bottom, bottom + height]`, moving
 /// down at a prescribed speed. Its left side is the symmetry line and takes no contact.
@@ -116,8 +141,8 @@ pub struct Contacts {
     neighbours: Vec<Vec<(u32, u32)>>,
     /// Free-edge mask of each element (bit k: edge k is not covered by an intact bond).
     free: Vec<u64>,
-    shear: HashMap<(u32, u32, u32), Real>,
-    pairs: HashMap<(u32, u32), PairState>,
+    shear: FxMap<(u32, u32, u32), Real>,
+    pairs: FxMap<(u32, u32), PairState>,
     applied: Vec<Applied>,
 }
 
@@ -145,8 +170,8 @@ impl Contacts {
             stored_energy: 0.0,
             neighbours: Vec::new(),
             free: Vec::new(),
-            shear: HashMap::new(),
-            pairs: HashMap::new(),
+            shear: FxMap::default(),
+            pairs: FxMap::default(),
             applied: Vec::new(),
         };
         c.rebuild_neighbours(elements, bonds);
@@ -162,6 +187,25 @@ impl Contacts {
             self.neighbours[b as usize].push((a, k as u32));
         }
         self.broad.invalidate();
+    }
+
+    /// Bonds `broken` just broke: their faces become free and their pairs become candidates,
+    /// without a full broad-phase rebuild (the pairs are neighbours, so their boxes overlap).
+    pub fn bonds_broken(&mut self, broken: &[u32], bonds: &Bonds) {
+        if self.free.is_empty() {
+            return;
+        }
+        for &k in broken {
+            let k = k as usize;
+            let (a, b) = (bonds.a[k], bonds.b[k]);
+            let [ea, eb] = bonds.edge_index[k];
+            self.free[a as usize] |= 1u64 << ea;
+            self.free[b as usize] |= 1u64 << eb;
+            let pair = (a.min(b), a.max(b));
+            if let Err(at) = self.broad.pairs.binary_search(&pair) {
+                self.broad.pairs.insert(at, pair);
+            }
+        }
     }
 
     fn bonded(&self, bonds: &Bonds, i: u32, j: u32) -> bool {
@@ -205,14 +249,15 @@ impl Contacts {
         self.applied.clear();
         // Detect: every vertex of either element of a candidate pair inside the other.
         let mut found: Vec<Candidate> = Vec::new();
+        let mut scratch = Vec::with_capacity(16);
         for idx in 0..self.broad.pairs.len() {
             let (i, j) = self.broad.pairs[idx];
-            self.detect(el, i, j, &mut found);
-            self.detect(el, j, i, &mut found);
+            self.detect(el, i, j, &mut scratch, &mut found);
+            self.detect(el, j, i, &mut scratch, &mut found);
         }
         // A vertex over the junction of two faces of different elements touches both, each with the
         // part of its tributary length that lies over it, so the split is continuous.
-        let mut new_shear = HashMap::with_capacity(found.len());
+        let mut new_shear = FxMap::with_capacity_and_hasher(found.len(), Default::default());
         let mut energy = 0.0;
         let mut touching: Vec<(u32, u32)> = Vec::with_capacity(found.len());
         for c in &found {
@@ -243,11 +288,11 @@ impl Contacts {
     }
 
     /// Half-edges of `a` pressing on faces of `b`.
-    fn detect(&self, el: &Elements, a: u32, b: u32, out: &mut Vec<Candidate>) {
+    fn detect(&self, el: &Elements, a: u32, b: u32, scratch: &mut Vec<Vec2>, out: &mut Vec<Candidate>) {
         let (ai, bi) = (a as usize, b as usize);
-        let pb = el.current_polygon(bi);
+        let pb = current_polygon_into(el, bi, scratch);
         let reach = 0.5 * el.size[ai].min(el.size[bi]);
-        half_edge_contacts(el, a, self.free[ai], b, &pb, self.free[bi], reach, out);
+        half_edge_contacts(el, a, self.free[ai], b, pb, self.free[bi], reach, out);
     }
 
     /// Applies the force of one element–element contact; returns its stored energy.
@@ -258,7 +303,7 @@ impl Contacts {
         cohesion: Real,
         mu: Real,
         dt: Real,
-        new_shear: &mut HashMap<(u32, u32, u32), Real>,
+        new_shear: &mut FxMap<(u32, u32, u32), Real>,
     ) -> Real {
         let (ai, bi) = (c.a as usize, c.b as usize);
         let h = 0.5 * (el.size[ai] + el.size[bi]);
@@ -375,13 +420,35 @@ fn half_edge_contacts(
     let (xa, pr) = (el.ref_centroid[ai], el.ref_polygon(ai));
     let na = pr.len();
     let nb = pb.len();
-    let faces: Vec<(Vec2, Vec2, Real)> = (0..nb)
-        .map(|k| {
-            let e = pb[(k + 1) % nb] - pb[k];
-            let len = e.norm();
-            (e / len, -perp(&e) / len, len)
-        })
-        .collect();
+    // Quick rejection: A's current box against B's, grown by the reach.
+    let (mut lo, mut hi) = (pb[0], pb[0]);
+    for p in pb {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let (lo, hi) = (lo.add_scalar(-reach), hi.add_scalar(reach));
+    let outside = pr.iter().all(|r| {
+        let p = el.place(ai, r);
+        p.x < lo.x
+    }) || pr.iter().all(|r| el.place(ai, r).x > hi.x)
+        || pr.iter().all(|r| el.place(ai, r).y < lo.y)
+        || pr.iter().all(|r| el.place(ai, r).y > hi.y);
+    if outside {
+        return;
+    }
+    let mut faces_buf = [(Vec2::zeros(), Vec2::zeros(), 0.0); 16];
+    let mut faces_vec = Vec::new();
+    let faces: &mut [(Vec2, Vec2, Real)] = if nb <= 16 {
+        &mut faces_buf[..nb]
+    } else {
+        faces_vec.resize(nb, (Vec2::zeros(), Vec2::zeros(), 0.0));
+        &mut faces_vec
+    };
+    for (k, f) in faces.iter_mut().enumerate() {
+        let e = pb[(k + 1) % nb] - pb[k];
+        let len = e.norm();
+        *f = (e / len, -perp(&e) / len, len);
+    }
     for e in 0..na {
         if free_a & (1 << e) == 0 {
             continue;
@@ -446,4 +513,11 @@ fn half_edge_contacts(
             }
         }
     }
+}
+
+/// The current polygon of element `i`, written into the reused buffer `buf`.
+fn current_polygon_into<'a>(el: &Elements, i: usize, buf: &'a mut Vec<Vec2>) -> &'a [Vec2] {
+    buf.clear();
+    buf.extend(el.ref_polygon(i).iter().map(|x| el.place(i, x)));
+    buf
 }
