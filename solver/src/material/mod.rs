@@ -5,5 +5,7 @@
 //! not needed by the in-plane equations and is reported only where a criterion uses it.
 
 mod elastic;
+mod plastic;
 
 pub use elastic::Elastic;
+pub use plastic::{Flow, Mode, Plastic, PlasticState, Principal, Strength, principal};
