@@ -1,5 +1,5 @@
-//! Runs the paper's scene (elastic: fragmentation is not built yet) and prints the history.
-//! `cargo run --release -p indent-solver --example paper -- [width] [density] [end_time]`
+//! Runs the paper's scene and prints the history.
+//! `cargo run --release -p indent-solver --example paper -- [width] [density] [end_time] [elastic]`
 use solver::observer::Silent;
 use solver::{Scene, Simulation};
 
@@ -13,7 +13,10 @@ fn main() {
     let mut scene = Scene::paper(arg(1, 1.0));
     scene.mesh.density = arg(2, 10.0);
     scene.run.end_time = arg(3, 0.05);
-    scene.run.output_interval = scene.run.end_time / 10.0;
+    scene.run.output_interval = scene.run.end_time / 30.0;
+    if std::env::args().nth(4).as_deref() == Some("elastic") {
+        scene = scene.elastic();
+    }
     let mut sim = match Simulation::new(&scene) {
         Ok(s) => s,
         Err(e) => {

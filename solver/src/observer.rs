@@ -46,8 +46,10 @@ pub struct HistoryRow {
     pub penetration: Real,
     /// Vertical force of the layer on the indenter, N/m (positive in compression).
     pub force: Real,
-    /// Average contact pressure `force / (B/2)`, Pa.
+    /// Average contact pressure `force / (B/2)` at this step, Pa.
     pub pressure: Real,
+    /// The same, averaged over the steps of the output interval ending here, Pa.
+    pub pressure_mean: Real,
     /// Contact length under the indenter (largest x in contact), m.
     pub contact_length: Real,
     /// Bonds broken so far.

@@ -14,14 +14,20 @@ use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
 /// The peak of the average contact pressure.
+///
+/// The pressure is averaged over each output interval before the peak is taken (and before the
+/// collapse rule looks at it): the instantaneous force of an explicit contact model rings at the
+/// contact frequency and jumps when bonds break, and a peak of single steps measures that noise.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
-    /// Peak average contact pressure, Pa.
+    /// Peak average contact pressure (mean over an output interval), Pa.
     pub pressure: Real,
-    /// Time of the peak, s.
+    /// Time of the peak (end of its interval), s.
     pub time: Real,
     /// Penetration at the peak, m.
     pub penetration: Real,
+    /// Largest single-step pressure, Pa.
+    pub instant_pressure: Real,
 }
 
 /// Work counters and wall time per stage.
@@ -189,6 +195,7 @@ impl Simulation {
             penetration: self.penetration(),
             force,
             pressure: force / (0.5 * self.scene.indenter.width),
+            pressure_mean: force / (0.5 * self.scene.indenter.width),
             contact_length,
             bonds_broken: broken,
             splits,
@@ -220,6 +227,7 @@ impl Simulation {
         let mut next_frame = 0;
         let mut last_progress = 0.0;
         let (mut status, mut reason) = (Status::Finished, None);
+        let mut window = (0.0, 0usize);
         loop {
             let t = self.system.time;
             if next_frame < frames.len() && t >= frames[next_frame] {
@@ -242,15 +250,18 @@ impl Simulation {
             let c = self.system.contacts.as_ref();
             let force = c.map_or(0.0, |c| c.indenter_force.y);
             let pressure = force / (0.5 * self.scene.indenter.width);
-            if pressure > peak.pressure {
-                peak = Peak {
-                    pressure,
-                    time: self.system.time,
-                    penetration: self.penetration(),
-                };
-            }
+            peak.instant_pressure = peak.instant_pressure.max(pressure);
+            window.0 += pressure;
+            window.1 += 1;
             if row_due {
-                let row = self.row();
+                let mut row = self.row();
+                row.pressure_mean = window.0 / window.1.max(1) as Real;
+                window = (0.0, 0);
+                if row.pressure_mean > peak.pressure {
+                    peak.pressure = row.pressure_mean;
+                    peak.time = row.time;
+                    peak.penetration = row.penetration;
+                }
                 observer.on_output(&row);
                 history.push(row);
                 next_output += run.output_interval;
@@ -259,21 +270,19 @@ impl Simulation {
                     observer.on_progress(progress);
                     last_progress = progress;
                 }
-            }
-            if run.collapse_fraction > 0.0
-                && peak.pressure > 0.0
-                && pressure < run.collapse_fraction * peak.pressure
-                && self.system.time > peak.time
-            {
-                status = Status::Collapsed;
-                reason = Some(format!(
-                    "pressure {:.3} MPa fell below {} of the peak {:.3} MPa",
-                    pressure / 1e6,
-                    run.collapse_fraction,
-                    peak.pressure / 1e6
-                ));
-                history.push(self.row());
-                break;
+                if run.collapse_fraction > 0.0
+                    && peak.pressure > 0.0
+                    && row.pressure_mean < run.collapse_fraction * peak.pressure
+                {
+                    status = Status::Collapsed;
+                    reason = Some(format!(
+                        "mean pressure {:.3} MPa fell below {} of the peak {:.3} MPa",
+                        row.pressure_mean / 1e6,
+                        run.collapse_fraction,
+                        peak.pressure / 1e6
+                    ));
+                    break;
+                }
             }
         }
         if status == Status::Finished && history.last().is_none_or(|r| r.time < self.system.time) {
