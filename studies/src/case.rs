@@ -4,7 +4,7 @@
 
 use crate::frames::{self, SvgOptions};
 use anyhow::{Context, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use solver::observer::{Frame, HistoryRow, Observer};
 use solver::simulation::{Counters, Peak};
 use solver::{Outcome, Scene, Simulation, Status};
@@ -70,9 +70,23 @@ pub fn parse_scene(text: &str, origin: &Path) -> Result<Scene, SceneError> {
     Ok(scene)
 }
 
+/// Which study case a summary belongs to (absent for `indent run`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaseMeta {
+    /// The study's name.
+    pub study: String,
+    /// The case id.
+    pub id: String,
+    /// The case's content hash (the cache key).
+    pub hash: String,
+}
+
 /// What `summary.json` holds.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The study case, if run by a study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<CaseMeta>,
     /// How the run ended.
     pub status: Status,
     /// Why it stopped early.
@@ -81,19 +95,24 @@ pub struct Summary {
     pub peak: Peak,
     /// Work and timing counters.
     pub counters: Counters,
-    /// The solver version that produced it.
-    pub solver_version: &'static str,
+    /// The last history row (the state at the end of the run).
+    #[serde(default)]
+    pub last: HistoryRow,
+    /// The solver version that produced it (crate version and source fingerprint).
+    pub solver_version: String,
 }
 
 impl Summary {
     /// The summary of an outcome.
     pub fn of(outcome: &Outcome) -> Self {
         Self {
+            case: None,
             status: outcome.status,
             reason: outcome.reason.clone(),
             peak: outcome.peak,
             counters: outcome.counters,
-            solver_version: env!("CARGO_PKG_VERSION"),
+            last: outcome.history.last().copied().unwrap_or_default(),
+            solver_version: crate::study::SOLVER_VERSION.to_string(),
         }
     }
 }
@@ -145,6 +164,7 @@ struct Recorder<'a, P: FnMut(f64)> {
     error: Option<anyhow::Error>,
     progress: P,
     half_width: f64,
+    frame_json: bool,
 }
 
 impl<P: FnMut(f64)> Recorder<'_, P> {
@@ -177,6 +197,12 @@ impl<P: FnMut(f64)> Recorder<'_, P> {
         let vtu = self.frames_dir.join(format!("{stem}.vtu"));
         write_atomic(&vtu, frames::vtu(frame).as_bytes())?;
         self.written.extend([svg, stress, vtu]);
+        if self.frame_json {
+            let json = self.frames_dir.join(format!("{stem}.json"));
+            let text = serde_json::to_string(frame).context("frame as JSON")?;
+            write_atomic(&json, text.as_bytes())?;
+            self.written.push(json);
+        }
         Ok(())
     }
 }
@@ -195,8 +221,28 @@ impl<P: FnMut(f64)> Observer for Recorder<'_, P> {
     }
 }
 
+/// Options of [`run_case_with`].
+#[derive(Clone, Debug, Default)]
+pub struct CaseOptions {
+    /// Recorded in `summary.json` (studies use it as the cache record).
+    pub meta: Option<CaseMeta>,
+    /// Also write each frame as `frames/frame_T.json` (the [`Frame`] itself, for report figures).
+    pub frame_json: bool,
+}
+
 /// Runs `scene` and writes its results into `out`. `progress` receives the fraction done.
 pub fn run_case(scene: &Scene, out: &Path, progress: impl FnMut(f64)) -> Result<Outcome> {
+    run_case_with(scene, out, &CaseOptions::default(), progress)
+}
+
+/// [`run_case`] with options. `summary.json` is written last, so its presence marks a finished
+/// case; every file is written atomically.
+pub fn run_case_with(
+    scene: &Scene,
+    out: &Path,
+    options: &CaseOptions,
+    progress: impl FnMut(f64),
+) -> Result<Outcome> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let resolved = toml::to_string_pretty(scene).context("serialising the scene")?;
     write_atomic(&out.join("case.toml"), resolved.as_bytes())?;
@@ -208,6 +254,7 @@ pub fn run_case(scene: &Scene, out: &Path, progress: impl FnMut(f64)) -> Result<
         error: None,
         progress,
         half_width: 0.5 * scene.indenter.width,
+        frame_json: options.frame_json,
     };
     let outcome = sim.run(&mut rec);
     if let Some(e) = rec.error {
@@ -217,7 +264,9 @@ pub fn run_case(scene: &Scene, out: &Path, progress: impl FnMut(f64)) -> Result<
         &out.join("history.csv"),
         history_csv(&outcome.history).as_bytes(),
     )?;
-    let summary = serde_json::to_string_pretty(&Summary::of(&outcome)).context("summary")?;
+    let mut summary = Summary::of(&outcome);
+    summary.case = options.meta.clone();
+    let summary = serde_json::to_string_pretty(&summary).context("summary")?;
     write_atomic(&out.join("summary.json"), summary.as_bytes())?;
     Ok(outcome)
 }

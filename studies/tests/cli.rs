@@ -106,6 +106,173 @@ fn run_writes_case_files() {
     assert_eq!(original, resolved);
 }
 
+/// `indent list` shows every built-in study with its description, and the presets.
+#[test]
+fn list_shows_builtin_studies_and_presets() {
+    let (code, out, _) = indent(&["list"]);
+    assert_eq!(code, 0);
+    for b in studies::builtin::BUILTIN {
+        assert!(
+            out.contains(&format!("  {}\n", b.name)),
+            "{}: {out}",
+            b.name
+        );
+    }
+    assert!(
+        out.contains("paper-b0.2") && out.contains("three indenter widths"),
+        "{out}"
+    );
+}
+
+/// Every subcommand has `--help` with examples.
+#[test]
+fn every_subcommand_has_help_with_examples() {
+    for sub in ["study", "run", "list"] {
+        let (code, out, _) = indent(&[sub, "--help"]);
+        assert_eq!(code, 0, "{sub}");
+        assert!(out.contains("Example"), "{sub}: {out}");
+    }
+    let (_, out, _) = indent(&["study", "--help"]);
+    for flag in [
+        "--out", "--jobs", "--force", "--quiet", "--frames", "--set", "--report",
+    ] {
+        assert!(out.contains(flag), "{flag}: {out}");
+    }
+}
+
+/// Bad study input is one line naming the file or name and the key, with exit code 2.
+#[test]
+fn bad_studies_exit_2_naming_file_and_key() {
+    let dir = tempdir("badstudy");
+    let path = scene_file(&dir, "typo.toml", "[axes]\nindenter.widht = [1.0, 0.6]\n");
+    let (code, _, err) = indent(&["study", &path, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("unknown key `indenter.widht`") && err.contains("typo.toml"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let (code, _, err) = indent(&["study", "size-efect", "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("size-efect") && err.contains("size-effect"),
+        "{err}"
+    );
+    let (code, _, err) = indent(&["study", "smoke", "--set", "mesh.density=-3", "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("`mesh.density` = -3"), "{err}");
+    let (code, _, err) = indent(&["study", "/nonexistent/s.toml", "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+}
+
+const USER_STUDY: &str = "[scene]\nlayer = { thickness = 15.0, half_width = 15.0 }\nmesh.density = 3\nrun = { end_time = 0.003, output_interval = 0.0005, collapse_fraction = 0.0 }\n[axes]\nindenter.width = [1.0, 0.6]\n";
+
+/// A user's study file runs to OUT/cases and OUT/report; a rerun takes every case from the
+/// cache.
+#[test]
+fn user_study_writes_cases_and_report_and_reruns_from_cache() {
+    let dir = tempdir("user");
+    let path = scene_file(&dir, "mine.toml", USER_STUDY);
+    let out = dir.join("out");
+    let args = [
+        "study",
+        &path,
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ];
+    let (code, stdout, err) = indent(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("(2 computed, 0 cached)"), "{stdout}");
+    for f in [
+        "summary.md",
+        "results.parquet",
+        "results.csv",
+        "pressure_time.svg",
+    ] {
+        assert!(out.join("report").join(f).is_file(), "{f}");
+    }
+    for id in ["width-1.0", "width-0.6"] {
+        for f in ["case.toml", "history.csv", "summary.json"] {
+            assert!(out.join("cases").join(id).join(f).is_file(), "{id}/{f}");
+        }
+    }
+    assert!(
+        err.contains("[2/2]"),
+        "plain progress lines off a terminal: {err}"
+    );
+    let (code, stdout, _) = indent(&args);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("(0 computed, 2 cached)"), "{stdout}");
+}
+
+/// A study with a case above the critical time step exits 1 (some cases failed: the blow-up
+/// shows as divergence or as an inverted element), but still writes its report.
+#[test]
+fn diverged_case_gives_exit_code_1() {
+    let dir = tempdir("diverged");
+    let text = USER_STUDY
+        .replace("end_time = 0.003", "end_time = 0.01")
+        .replace(
+            "indenter.width = [1.0, 0.6]",
+            "numerics.safety_factor = [0.8, 2.5]",
+        );
+    let path = scene_file(&dir, "unstable.toml", &text);
+    let out = dir.join("out");
+    let (code, stdout, err) = indent(&["study", &path, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    assert!(err.contains("1 of 2 cases diverged, degenerated"), "{err}");
+    assert!(out.join("report/summary.md").is_file());
+}
+
+/// A study killed part way loses no finished case: the rerun computes only what was not done.
+#[test]
+fn killed_study_resumes() {
+    let dir = tempdir("killed");
+    let text = USER_STUDY
+        .replace("end_time = 0.003", "end_time = 0.15")
+        .replace("[1.0, 0.6]", "[1.0, 0.9, 0.8]");
+    let path = scene_file(&dir, "long.toml", &text);
+    let out = dir.join("out");
+    let args = [
+        "study",
+        &path,
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "1",
+        "--quiet",
+    ];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_indent"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let done = |out: &Path| {
+        ["width-1.0", "width-0.9", "width-0.8"]
+            .iter()
+            .filter(|id| out.join("cases").join(id).join("summary.json").is_file())
+            .count()
+    };
+    let start = std::time::Instant::now();
+    while done(&out) == 0 && start.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished = done(&out);
+    assert!(finished >= 1, "no case finished before the kill");
+    let (code, stdout, err) = indent(&args[..args.len() - 1]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains(&format!("({} computed, {finished} cached)", 3 - finished)),
+        "{finished} finished before the kill: {stdout}"
+    );
+}
+
 fn tempdir(tag: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("indent-cli-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);

@@ -19,17 +19,54 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a built-in study by name.
+    /// Run a study: a built-in one by name, or your own study file.
     ///
-    /// Until the study harness lands, every name runs the smoke scene (a vibrating bonded block)
-    /// and says so.
+    /// Cases run in parallel and are cached by content hash: a rerun computes only the cases
+    /// that are missing or changed (or all of them with --force), so an interrupted study
+    /// resumes where it stopped. Case data goes to OUT/cases/<id>/ (case.toml, history.csv,
+    /// summary.json, frames). The report (summary.md, results.parquet, results.csv, SVG
+    /// figures) goes to reports/<name>/ for a built-in study run as defined, and to
+    /// OUT/report/ for a study file or a built-in changed with --set.
     ///
-    /// Example: indent study smoke
+    /// Exit code: 0 all cases ran, 1 some cases diverged, degenerated or could not run (unless
+    /// the study expects it, as `stability` does), 2 bad input.
+    ///
+    /// Examples:
+    ///   indent study size-effect
+    ///   indent study smoke --jobs 1 --quiet
+    ///   indent study size-effect --set mesh.density=4 --set run.end_time=0.05
+    ///   indent study my-study.toml --out out/my-study --frames
+    #[command(verbatim_doc_comment)]
     Study {
-        /// Study name (smoke, size-effect, ...).
-        name: String,
+        /// Built-in study name (see `indent list`) or a study file (*.toml).
+        study: String,
+        /// Folder for the case data (default: out/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Folder for the report (default: reports/<name> for a built-in run as defined, else
+        /// OUT/report).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Cases run at once (default: the number of cores).
+        #[arg(long, short)]
+        jobs: Option<usize>,
+        /// Recompute cached cases too.
+        #[arg(long)]
+        force: bool,
+        /// Take frames (SVG, VTU) in every case: at the scene's run.frames, or at half and the
+        /// full end time.
+        #[arg(long)]
+        frames: bool,
+        /// Change the base scene of every case, e.g. --set mesh.density=4 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// No progress output; only the report's path.
+        #[arg(long)]
+        quiet: bool,
     },
-    /// List the built-in studies and scene presets.
+    /// List the built-in studies (with what each covers) and the scene presets.
+    ///
+    /// Example: indent list
     List,
     /// Run one indentation case and write history.csv, summary.json, case.toml and frames.
     ///
@@ -151,6 +188,153 @@ fn run_case(
     })
 }
 
+struct StudyArgs {
+    study: String,
+    out: Option<PathBuf>,
+    report: Option<PathBuf>,
+    jobs: Option<usize>,
+    force: bool,
+    frames: bool,
+    set: Vec<String>,
+    quiet: bool,
+}
+
+fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
+    let is_file = a.study.ends_with(".toml") || std::path::Path::new(&a.study).is_file();
+    let loaded = if is_file {
+        studies::study::StudyDef::load(std::path::Path::new(&a.study))
+    } else {
+        match studies::builtin::load(&a.study) {
+            Some(s) => s,
+            None => {
+                return Ok(bad_input(&format!(
+                    "unknown study `{}`: expected a study file (*.toml) or one of {}",
+                    a.study,
+                    studies::builtin::BUILTIN
+                        .iter()
+                        .map(|b| b.name)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+        }
+    };
+    let mut def = match loaded {
+        Ok(d) => d,
+        Err(e) => return Ok(bad_input(&e.to_string())),
+    };
+    for arg in &a.set {
+        let (key, value) = match studies::study::parse_override(arg) {
+            Ok(kv) => kv,
+            Err(e) => return Ok(bad_input(&format!("--set {e}"))),
+        };
+        if let Err(e) = def.set(&key, value) {
+            return Ok(bad_input(&format!("--set {arg}: {e}")));
+        }
+    }
+    let cases = match def.expand() {
+        Ok(c) => c,
+        Err(e) => return Ok(bad_input(&e.to_string())),
+    };
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&def.name));
+    let as_defined = !is_file && a.set.is_empty() && a.out.is_none();
+    let report_dir = a
+        .report
+        .clone()
+        .unwrap_or_else(|| studies::report::default_dir(as_defined, &def.name, &out));
+    let jobs = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    if jobs == 0 {
+        return Ok(bad_input("--jobs must be at least 1"));
+    }
+    let progress = if a.quiet {
+        studies::runner::Progress::Quiet
+    } else if std::io::stderr().is_terminal() {
+        studies::runner::Progress::Bar
+    } else {
+        studies::runner::Progress::Lines
+    };
+    let options = studies::runner::RunOptions {
+        jobs,
+        force: a.force,
+        frames: a.frames,
+        progress,
+    };
+    let run = studies::runner::run_study(&def, &cases, &out, &options)
+        .with_context(|| format!("running study `{}`", def.name))?;
+    let mut command = format!("cargo study {}", a.study);
+    for s in &a.set {
+        command.push_str(&format!(" --set {s}"));
+    }
+    if a.frames {
+        command.push_str(" --frames");
+    }
+    let summary = studies::report::write(
+        &def,
+        &run,
+        &studies::report::ReportOptions {
+            dir: report_dir,
+            command,
+        },
+    )
+    .context("writing the report")?;
+    let failed = run.failed();
+    if !a.quiet {
+        println!(
+            "{}: {} cases ({} computed, {} cached) in {:.1} s with {} jobs",
+            def.name,
+            run.results.len(),
+            run.computed,
+            run.cached,
+            run.wall_seconds,
+            jobs
+        );
+        for r in &run.results {
+            println!("  {}", studies::runner::describe(r));
+        }
+        println!("case data: {}", out.join("cases").display());
+    }
+    println!("report: {}", summary.display());
+    if failed > 0 {
+        let note = if def.failures_expected {
+            " (expected by this study)"
+        } else {
+            ""
+        };
+        eprintln!(
+            "{failed} of {} cases diverged, degenerated or could not run{note}",
+            run.results.len()
+        );
+        if !def.failures_expected {
+            return Ok(ExitCode::from(1));
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Greedy word wrap.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.len() + 1 + word.len() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 fn bad_input(message: &str) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(2)
@@ -169,12 +353,18 @@ fn main() -> ExitCode {
 fn run() -> anyhow::Result<ExitCode> {
     match Cli::parse().command {
         Command::List => {
-            println!("studies:");
-            println!("  smoke        a bonded block vibrating on a fixed base (seconds)");
-            println!(
-                "  size-effect  the paper's three indenter widths (runs the smoke scene until the harness lands)"
-            );
-            println!("scene presets (indent run --preset NAME):");
+            println!("built-in studies (indent study NAME, or cargo study NAME):");
+            for b in studies::builtin::BUILTIN {
+                let description = studies::builtin::load(b.name)
+                    .and_then(Result::ok)
+                    .map(|s| s.description)
+                    .unwrap_or_default();
+                println!("  {}", b.name);
+                for line in wrap(&description, 88) {
+                    println!("      {line}");
+                }
+            }
+            println!("scene presets (indent run --preset NAME, or preset = \"NAME\" in a study):");
             for p in solver::Scene::PRESETS {
                 println!("  {p}");
             }
@@ -189,27 +379,24 @@ fn run() -> anyhow::Result<ExitCode> {
             frames,
             quiet,
         } => run_case(scene, preset, out, end_time, density, frames, quiet),
-        Command::Study { name } => {
-            if name != "smoke" {
-                println!(
-                    "study `{name}`: the indentation harness is not built yet; running the smoke scene instead"
-                );
-            }
-            let r = studies::smoke::run(20, 2000).context("smoke scene")?;
-            println!(
-                "smoke: {} elements, {} bonds, dt = {:.3e} s, {} steps in {:.3} s ({:.2e} element-steps/s)",
-                r.elements,
-                r.bonds,
-                r.dt,
-                r.steps,
-                r.wall_seconds,
-                r.elements as f64 * r.steps as f64 / r.wall_seconds
-            );
-            println!(
-                "energy: start {:.6e} J/m, end {:.6e} J/m, max balance error {:.2e}",
-                r.energy.0, r.energy.1, r.max_energy_error
-            );
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Study {
+            study,
+            out,
+            report,
+            jobs,
+            force,
+            frames,
+            set,
+            quiet,
+        } => run_study(StudyArgs {
+            study,
+            out,
+            report,
+            jobs,
+            force,
+            frames,
+            set,
+            quiet,
+        }),
     }
 }

@@ -1,0 +1,106 @@
+//! Fragmentation frames: the element map of each case's last frame near the indenter, coloured by
+//! fragment (top row) and by von Mises stress (bottom row), with the indenter outline.
+
+use super::{TITLE, err, rgb};
+use crate::frames::{Colouring, element_colours, von_mises};
+use anyhow::Result;
+use plotters::prelude::*;
+use solver::observer::Frame;
+
+/// Width of one panel, px.
+const PANEL: u32 = 300;
+
+/// `frames`: `(label, frame, indenter half-width b)`; each panel shows `0 ≤ x ≤ 5b` and the top
+/// `4b` of the layer.
+pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
+    let n = frames.len().max(1) as u32;
+    let size = (PANEL * n, 2 * 280 + 40);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, TITLE).map_err(err)?;
+        let panels = root.split_evenly((2, n as usize));
+        for (row, colouring) in [Colouring::Fragment, Colouring::StressVonMises]
+            .into_iter()
+            .enumerate()
+        {
+            for (k, (label, frame, b)) in frames.iter().enumerate() {
+                let area = &panels[row * n as usize + k];
+                let top = frame
+                    .polygons
+                    .iter()
+                    .flatten()
+                    .map(|p| p.y)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let (x0, x1, y0, y1) = (0.0, 5.0 * b, top - 4.0 * b, top + 0.6 * b);
+                let vm_max = frame.stress.iter().map(von_mises).fold(0.0_f64, f64::max) / 1e6;
+                let fragments = frame.fragment.iter().max().map_or(0, |m| m + 1);
+                let caption = match colouring {
+                    Colouring::Fragment => label.clone(),
+                    _ => format!(
+                        "{fragments} fragment{}; von Mises max {vm_max:.1} MPa",
+                        if fragments == 1 { "" } else { "s" }
+                    ),
+                };
+                let mut chart = ChartBuilder::on(area)
+                    .caption(caption, ("sans-serif", 13))
+                    .margin(8)
+                    .x_label_area_size(30)
+                    .y_label_area_size(45)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(err)?;
+                chart
+                    .configure_mesh()
+                    .disable_mesh()
+                    .x_labels(4)
+                    .y_labels(4)
+                    .label_style(("sans-serif", 11))
+                    .x_label_formatter(&|v| format!("{v:.2}"))
+                    .y_label_formatter(&|v| format!("{v:.1}"))
+                    .draw()
+                    .map_err(err)?;
+                let colours = element_colours(frame, colouring);
+                let inside = |poly: &Vec<solver::math::Vec2>| {
+                    poly.iter()
+                        .any(|p| p.x <= x1 && p.x >= x0 && p.y >= y0 && p.y <= y1)
+                };
+                let clip = |p: &solver::math::Vec2| (p.x.clamp(x0, x1), p.y.clamp(y0, y1));
+                chart
+                    .draw_series(
+                        frame
+                            .polygons
+                            .iter()
+                            .zip(&colours)
+                            .filter(|(poly, _)| inside(poly))
+                            .map(|(poly, &c)| {
+                                Polygon::new(
+                                    poly.iter().map(clip).collect::<Vec<_>>(),
+                                    rgb(c).filled(),
+                                )
+                            }),
+                    )
+                    .map_err(err)?;
+                chart
+                    .draw_series(frame.polygons.iter().filter(|p| inside(p)).map(|poly| {
+                        let mut pts: Vec<(f64, f64)> = poly.iter().map(clip).collect();
+                        if let Some(&first) = pts.first() {
+                            pts.push(first);
+                        }
+                        PathElement::new(pts, BLACK.mix(0.25).stroke_width(1))
+                    }))
+                    .map_err(err)?;
+                if !frame.indenter.is_empty() {
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(
+                            frame.indenter.iter().map(clip).collect::<Vec<_>>(),
+                            rgb(0x555555).mix(0.8).filled(),
+                        )))
+                        .map_err(err)?;
+                }
+            }
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

@@ -1,0 +1,82 @@
+//! Report figures with plotters, one module per figure kind. Each figure is a function from polars
+//! data (or frames) to an SVG string; errors are returned, never unwrapped.
+//!
+//! plotters without default features estimates text widths, so every label area has an explicit
+//! size.
+
+pub mod convergence;
+pub mod fragments;
+pub mod pressure_area;
+pub mod pressure_time;
+pub mod speed_accuracy;
+pub mod stability;
+pub mod trend;
+
+use plotters::prelude::*;
+
+/// Figure size in px.
+pub const SIZE: (u32, u32) = (900, 560);
+/// Font of titles.
+pub const TITLE: (&str, u32) = ("sans-serif", 20);
+/// Font of axis descriptions and labels.
+pub const LABEL: (&str, u32) = ("sans-serif", 15);
+
+/// An sRGB `0xRRGGBB` as a plotters colour.
+pub fn rgb(c: u32) -> RGBColor {
+    RGBColor((c >> 16) as u8, (c >> 8) as u8, c as u8)
+}
+
+/// The `i`-th series colour (the fragment palette, cycled).
+pub fn series_colour(i: usize) -> RGBColor {
+    rgb(crate::frames::PALETTE[i % crate::frames::PALETTE.len()])
+}
+
+/// `[lo, hi]` of the finite values, or `None`.
+pub fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// A log-axis range around positive values, padded by `pad` (a factor) on each side.
+pub fn log_range(values: impl IntoIterator<Item = f64>, pad: f64) -> (f64, f64) {
+    match finite_range(values.into_iter().filter(|v| *v > 0.0)) {
+        Some((lo, hi)) => (lo / pad, hi * pad),
+        None => (0.1, 10.0),
+    }
+}
+
+/// A linear range from 0 (or the minimum if negative) to the maximum plus 5%.
+pub fn zero_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    match finite_range(values) {
+        Some((lo, hi)) => {
+            let lo = lo.min(0.0);
+            let hi = if hi > lo { hi } else { lo + 1.0 };
+            (lo, hi + 0.05 * (hi - lo))
+        }
+        None => (0.0, 1.0),
+    }
+}
+
+/// Compact tick labels: `0.2`, `1`, `1e-3`.
+pub fn tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+/// Turns a plotters error into an anyhow error.
+pub fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing: {e}")
+}

@@ -1,0 +1,75 @@
+//! Pressure–time curves, one line per case (the paper's Fig. 9).
+
+use super::{LABEL, SIZE, TITLE, err, series_colour, tick, zero_range};
+use crate::results::f64s;
+use anyhow::Result;
+use plotters::prelude::*;
+use polars::prelude::*;
+
+/// Draws the average contact pressure against time for each case of `histories` (the long table
+/// of [`crate::results::histories`]: `id`, `time`, `pressure` in Pa), in the order of `cases`
+/// (`(id, legend label)`).
+pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) -> Result<String> {
+    let mut curves = Vec::new();
+    for (id, label) in cases {
+        let one = histories
+            .clone()
+            .lazy()
+            .filter(col("id").eq(lit(id.as_str())))
+            .select([col("time"), col("pressure")])
+            .collect()?;
+        let t = f64s(&one, "time")?;
+        let p = f64s(&one, "pressure")?;
+        let pts: Vec<(f64, f64)> = t
+            .into_iter()
+            .zip(p)
+            .map(|(t, p)| (t, p / 1e6))
+            .filter(|(t, p)| t.is_finite() && p.is_finite())
+            .collect();
+        curves.push((label.clone(), pts));
+    }
+    let (x0, x1) = zero_range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.0)));
+    let (y0, y1) = zero_range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.1)));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, TITLE)
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time since first contact t (s)")
+            .y_desc("average contact pressure p (MPa)")
+            .label_style(LABEL)
+            .axis_desc_style(LABEL)
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .draw()
+            .map_err(err)?;
+        for (i, (label, pts)) in curves.iter().enumerate() {
+            let colour = series_colour(i);
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(LABEL)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

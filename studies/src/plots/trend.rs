@@ -1,0 +1,83 @@
+//! A quantity against one axis, one line per value of another (e.g. the peak pressure against the
+//! layer thickness for each modelled half-width).
+
+use super::{LABEL, SIZE, TITLE, err, log_range, series_colour, tick, zero_range};
+use anyhow::Result;
+use plotters::prelude::*;
+
+/// `series`: `(label, points)`; the x axis is logarithmic if `log_x`.
+pub fn render(
+    series: &[(String, Vec<(f64, f64)>)],
+    x_desc: &str,
+    y_desc: &str,
+    log_x: bool,
+    title: &str,
+) -> Result<String> {
+    let (x0, x1) = log_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.0)), 1.2);
+    let (y0, y1) = zero_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.1)));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let builder = |root| {
+            let mut b = ChartBuilder::on(root);
+            b.caption(title, TITLE)
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(70);
+            b
+        };
+        macro_rules! draw {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc(x_desc)
+                    .y_desc(y_desc)
+                    .label_style(LABEL)
+                    .axis_desc_style(LABEL)
+                    .x_label_formatter(&|v| tick(*v))
+                    .y_label_formatter(&|v| tick(*v))
+                    .draw()
+                    .map_err(err)?;
+                for (i, (label, pts)) in series.iter().enumerate() {
+                    let colour = series_colour(i);
+                    chart
+                        .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
+                        .map_err(err)?
+                        .label(label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+                        });
+                    chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                        .map_err(err)?;
+                }
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::LowerRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK.mix(0.4))
+                    .label_font(LABEL)
+                    .draw()
+                    .map_err(err)?;
+            }};
+        }
+        if log_x {
+            draw!(
+                builder(&root)
+                    .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                    .map_err(err)?
+            );
+        } else {
+            let (x0, x1) = zero_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.0)));
+            draw!(
+                builder(&root)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(err)?
+            );
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

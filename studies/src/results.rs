@@ -1,0 +1,257 @@
+//! Aggregation with polars: one results table over all cases (parameters + summary columns), and
+//! the case histories as one long table, read back from each case's `history.csv`.
+//!
+//! Units are in the column names: `_m`, `_s`, `_mpa`. Timing columns ([`TIMING_COLUMNS`]) are the
+//! only ones that differ between two runs of the same study.
+
+use crate::runner::CaseResult;
+use crate::study::{StudyDef, id_value};
+use anyhow::{Context, Result};
+use polars::prelude::{
+    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, IntoLazy, ParquetWriter, SerReader,
+    SerWriter, UnionArgs, concat, lit,
+};
+use std::path::Path;
+use toml::Value;
+
+/// Columns that hold wall-clock measurements (they vary from run to run).
+pub const TIMING_COLUMNS: [&str; 2] = ["wall_s", "element_steps_per_s"];
+
+/// The results table: one row per case in expansion order.
+///
+/// Columns: `case` (index), `id`, `hash`; one column per axis named by its dotted path (f64 for
+/// numbers, bool, or the value's TOML text); the derived `width_m`, `area_m2` (B × 1 m),
+/// `h_m` (fine element size b/density), `end_time_s`; then the summary: `status`, `reason`,
+/// `p_peak_mpa`, `t_peak_s`, `penetration_peak_m`, `peak_at_end` (the peak lies in the last output
+/// interval: the pressure was still rising when the run ended), `p_end_mpa`, `steps`, `dt_s`, `elements`, `elements_end`, `bonds`,
+/// `bonds_broken`, `fragments`, `balance_error`, `element_steps`, `wall_s`,
+/// `element_steps_per_s`.
+pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
+    let mut cols: Vec<Column> = Vec::new();
+    cols.push(Column::new(
+        "case".into(),
+        results
+            .iter()
+            .map(|r| r.spec.index as u32)
+            .collect::<Vec<_>>(),
+    ));
+    cols.push(Column::new(
+        "id".into(),
+        results
+            .iter()
+            .map(|r| r.spec.id.clone())
+            .collect::<Vec<_>>(),
+    ));
+    cols.push(Column::new(
+        "hash".into(),
+        results
+            .iter()
+            .map(|r| r.spec.hash.clone())
+            .collect::<Vec<_>>(),
+    ));
+    for axis in study.axes() {
+        let values: Vec<&Value> = results
+            .iter()
+            .map(|r| {
+                r.spec
+                    .params
+                    .iter()
+                    .find(|(k, _)| *k == axis.key)
+                    .map(|(_, v)| v)
+            })
+            .collect::<Option<_>>()
+            .context("a case without a value for an axis")?;
+        cols.push(axis_column(&axis.key, &values));
+    }
+    let f = |name: &str, v: Vec<f64>| Column::new(name.into(), v);
+    let scenes: Vec<&solver::Scene> = results.iter().map(|r| &r.spec.scene).collect();
+    cols.push(f(
+        "width_m",
+        scenes.iter().map(|s| s.indenter.width).collect(),
+    ));
+    cols.push(f(
+        "area_m2",
+        scenes.iter().map(|s| s.indenter.width).collect(),
+    ));
+    cols.push(f(
+        "h_m",
+        scenes.iter().map(|s| s.quadtree().fine_size()).collect(),
+    ));
+    cols.push(f(
+        "end_time_s",
+        scenes.iter().map(|s| s.run.end_time).collect(),
+    ));
+    cols.push(Column::new(
+        "status".into(),
+        results.iter().map(|r| r.status()).collect::<Vec<_>>(),
+    ));
+    cols.push(Column::new(
+        "reason".into(),
+        results
+            .iter()
+            .map(|r| match &r.summary {
+                Some(s) => s.reason.clone(),
+                None => r.error.clone(),
+            })
+            .collect::<Vec<_>>(),
+    ));
+    let opt = |name: &str, get: &dyn Fn(&crate::case::Summary) -> f64| {
+        Column::new(
+            name.into(),
+            results
+                .iter()
+                .map(|r| r.summary.as_ref().map(get))
+                .collect::<Vec<Option<f64>>>(),
+        )
+    };
+    let int = |name: &str, get: &dyn Fn(&crate::case::Summary) -> u64| {
+        Column::new(
+            name.into(),
+            results
+                .iter()
+                .map(|r| r.summary.as_ref().map(get))
+                .collect::<Vec<Option<u64>>>(),
+        )
+    };
+    cols.push(opt("p_peak_mpa", &|s| s.peak.pressure / 1e6));
+    cols.push(opt("t_peak_s", &|s| s.peak.time));
+    cols.push(opt("penetration_peak_m", &|s| s.peak.penetration));
+    cols.push(Column::new(
+        "peak_at_end".into(),
+        results
+            .iter()
+            .map(|r| {
+                r.summary.as_ref().map(|s| {
+                    let window = r.spec.scene.run.output_interval.min(0.1 * s.last.time);
+                    s.last.time > 0.0 && s.peak.time >= s.last.time - window
+                })
+            })
+            .collect::<Vec<Option<bool>>>(),
+    ));
+    cols.push(opt("p_end_mpa", &|s| s.last.pressure / 1e6));
+    cols.push(int("steps", &|s| s.counters.steps));
+    cols.push(opt("dt_s", &|s| s.counters.dt));
+    cols.push(int("elements", &|s| s.counters.elements_start as u64));
+    cols.push(int("elements_end", &|s| s.counters.elements_end as u64));
+    cols.push(int("bonds", &|s| s.counters.bonds as u64));
+    cols.push(int("bonds_broken", &|s| s.last.bonds_broken));
+    cols.push(int("fragments", &|s| s.last.fragments));
+    cols.push(opt("balance_error", &|s| s.last.balance_error));
+    cols.push(opt("element_steps", &|s| {
+        s.counters.steps as f64 * s.counters.elements_start as f64
+    }));
+    cols.push(opt("wall_s", &|s| s.counters.wall_seconds));
+    cols.push(opt("element_steps_per_s", &|s| {
+        s.counters.element_steps_per_second
+    }));
+    DataFrame::new_infer_height(cols).context("building the results table")
+}
+
+/// An axis as a column: f64 if every value is a number, bool if every value is a boolean, else
+/// text (strings as they are, tables as their TOML).
+fn axis_column(key: &str, values: &[&Value]) -> Column {
+    if values
+        .iter()
+        .all(|v| matches!(v, Value::Float(_) | Value::Integer(_)))
+    {
+        let v: Vec<f64> = values
+            .iter()
+            .map(|v| match v {
+                Value::Float(f) => *f,
+                Value::Integer(i) => *i as f64,
+                _ => f64::NAN,
+            })
+            .collect();
+        Column::new(key.into(), v)
+    } else if values.iter().all(|v| matches!(v, Value::Boolean(_))) {
+        let v: Vec<bool> = values.iter().map(|v| v.as_bool() == Some(true)).collect();
+        Column::new(key.into(), v)
+    } else {
+        let v: Vec<String> = values.iter().map(|v| id_value(v)).collect();
+        Column::new(key.into(), v)
+    }
+}
+
+/// The histories of all cases as one long table: `id`, then every `history.csv` column (`time`,
+/// `pressure`, ...). Cases without a history are left out.
+pub fn histories(results: &[CaseResult]) -> Result<DataFrame> {
+    let mut frames = Vec::new();
+    for r in results {
+        let path = r.dir.join("history.csv");
+        if !path.is_file() {
+            continue;
+        }
+        // Every history column as f64: CSV inference would read a column of zeros as integers
+        // in one case and as floats in another, and the union needs one schema.
+        let df = read_csv(&path)?;
+        let cols = df
+            .columns()
+            .iter()
+            .map(|c| c.cast(&DataType::Float64))
+            .collect::<Result<Vec<_>, _>>()
+            .with_context(|| format!("{}: non-numeric history", path.display()))?;
+        let df = DataFrame::new_infer_height(cols)?;
+        frames.push(df.lazy().with_column(lit(r.spec.id.as_str()).alias("id")));
+    }
+    if frames.is_empty() {
+        return Ok(DataFrame::empty());
+    }
+    concat(frames, UnionArgs::default())
+        .and_then(|lf| lf.collect())
+        .context("concatenating the case histories")
+}
+
+/// Reads a CSV file with a header.
+pub fn read_csv(path: &Path) -> Result<DataFrame> {
+    CsvReadOptions::default()
+        .with_has_header(true)
+        .try_into_reader_with_file_path(Some(path.into()))
+        .and_then(|r| r.finish())
+        .with_context(|| format!("reading {}", path.display()))
+}
+
+/// Writes the table as `results.parquet` and `results.csv` in `dir` (atomically).
+pub fn write(df: &DataFrame, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut df = df.clone();
+    let mut parquet = Vec::new();
+    ParquetWriter::new(&mut parquet)
+        .finish(&mut df)
+        .context("encoding results.parquet")?;
+    crate::case::write_atomic(&dir.join("results.parquet"), &parquet)?;
+    let mut csv = Vec::new();
+    CsvWriter::new(&mut csv)
+        .include_header(true)
+        .finish(&mut df)
+        .context("encoding results.csv")?;
+    crate::case::write_atomic(&dir.join("results.csv"), &csv)?;
+    Ok(())
+}
+
+/// The table without its timing columns (what must not change between runs).
+pub fn without_timings(df: &DataFrame) -> DataFrame {
+    df.drop_many(TIMING_COLUMNS)
+}
+
+/// Column `name` as f64 values (nulls as NaN).
+pub fn f64s(df: &DataFrame, name: &str) -> Result<Vec<f64>> {
+    let c = df
+        .column(name)
+        .with_context(|| format!("no column `{name}`"))?
+        .cast(&DataType::Float64)
+        .with_context(|| format!("column `{name}` is not numeric"))?;
+    Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+/// Column `name` as strings (any type, formatted; nulls empty).
+pub fn strings(df: &DataFrame, name: &str) -> Result<Vec<String>> {
+    let c = df
+        .column(name)
+        .with_context(|| format!("no column `{name}`"))?
+        .cast(&DataType::String)
+        .with_context(|| format!("column `{name}` as text"))?;
+    Ok(c.str()?
+        .iter()
+        .map(|v| v.unwrap_or("").to_string())
+        .collect())
+}

@@ -1,0 +1,435 @@
+//! Running a study's cases: a rayon pool over cases, a cache keyed by the case hash, progress on a
+//! terminal or as plain lines, and failure isolation.
+//!
+//! Each case lives in `<out>/cases/<id>/`. [`crate::case::run_case_with`] writes every file
+//! atomically and `summary.json` last, holding the case's hash: a case is cached exactly when its
+//! `summary.json` exists with the current hash (and, if frames are asked for, its frames exist).
+//! A study killed part way therefore loses no finished case, and a rerun computes only the cases
+//! that are missing or whose scene or solver changed.
+//!
+//! A case that diverges or degenerates is a result with its status. A case that cannot run at all
+//! (an I/O error, a panic in the solver) is a result with status `error` and the message; it does
+//! not stop the other cases.
+
+use crate::case::{CaseMeta, CaseOptions, Summary};
+use crate::study::{CaseSpec, StudyDef};
+use anyhow::{Context, Result};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// How progress is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// indicatif bars: the study, and one per running case with its ETA.
+    Bar,
+    /// One plain line on stderr when a case starts and when it ends (CI logs, pipes).
+    Lines,
+    /// Nothing.
+    Quiet,
+}
+
+/// Options of [`run_study`].
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Cases run at once (rayon threads), at least 1.
+    pub jobs: usize,
+    /// Recompute cached cases too.
+    pub force: bool,
+    /// Take frames (at the scene's `run.frames`, or at half and the full end time if it has none).
+    pub frames: bool,
+    /// Progress display.
+    pub progress: Progress,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            jobs: 1,
+            force: false,
+            frames: false,
+            progress: Progress::Quiet,
+        }
+    }
+}
+
+/// What became of one case.
+#[derive(Clone, Debug)]
+pub struct CaseResult {
+    /// The case.
+    pub spec: CaseSpec,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// Its summary (`None` if it could not run).
+    pub summary: Option<Summary>,
+    /// Why it could not run.
+    pub error: Option<String>,
+    /// Taken from the cache, not computed now.
+    pub cached: bool,
+}
+
+impl CaseResult {
+    /// `finished`, `collapsed`, `degenerate`, `diverged`, or `error`.
+    pub fn status(&self) -> String {
+        match &self.summary {
+            Some(s) => serde_json::to_value(s.status)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_else(|| format!("{:?}", s.status)),
+            None => "error".to_string(),
+        }
+    }
+
+    /// The method failed: the case diverged, degenerated (an inverted or collapsed element, which
+    /// is how an unstable step often shows first) or could not run.
+    pub fn failed(&self) -> bool {
+        match &self.summary {
+            Some(s) => matches!(
+                s.status,
+                solver::Status::Diverged | solver::Status::Degenerate
+            ),
+            None => true,
+        }
+    }
+}
+
+/// The outcome of [`run_study`].
+#[derive(Clone, Debug)]
+pub struct StudyRun {
+    /// One result per case, in expansion order.
+    pub results: Vec<CaseResult>,
+    /// Cases computed now.
+    pub computed: usize,
+    /// Cases taken from the cache.
+    pub cached: usize,
+    /// Wall time of the whole run, s.
+    pub wall_seconds: f64,
+}
+
+impl StudyRun {
+    /// Cases that failed (see [`CaseResult::failed`]).
+    pub fn failed(&self) -> usize {
+        self.results.iter().filter(|r| r.failed()).count()
+    }
+}
+
+/// The folder of a case.
+pub fn case_dir(out: &Path, spec: &CaseSpec) -> PathBuf {
+    out.join("cases").join(&spec.id)
+}
+
+/// The scene as run: with default frame times when frames are asked for and the scene has none.
+fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
+    let mut scene = spec.scene.clone();
+    if frames && scene.run.frames.is_empty() {
+        scene.run.frames = vec![0.5 * scene.run.end_time, scene.run.end_time];
+    }
+    scene
+}
+
+/// The cached summary of a case, if it is complete for this hash.
+pub fn cached_summary(dir: &Path, spec: &CaseSpec, frames: bool) -> Option<Summary> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let summary: Summary = serde_json::from_str(&text).ok()?;
+    if summary.case.as_ref()?.hash != spec.hash || !dir.join("history.csv").is_file() {
+        return None;
+    }
+    let wanted = scene_to_run(spec, frames).run.frames.len();
+    if wanted > 0 && frame_files(dir, "json").len() < wanted {
+        return None;
+    }
+    Some(summary)
+}
+
+/// Frame files of a case with this extension, sorted by name (= by time).
+pub fn frame_files(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir.join("frames"))
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|p| {
+                    p.extension().is_some_and(|e| e == ext)
+                        && p.file_name()
+                            .is_some_and(|n| n.to_string_lossy().starts_with("frame_"))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// A rough cost estimate to run long cases first: elements grow as density², steps as the end
+/// time over the step, which shrinks with the fine size and the bond stiffness.
+fn cost(spec: &CaseSpec) -> f64 {
+    let s = &spec.scene;
+    let h = s.quadtree().fine_size();
+    let dt = h
+        * (s.bond.penalty_factor + 1.0).sqrt().recip()
+        * s.numerics.safety_factor
+        * s.numerics.mass_scaling.sqrt();
+    let elements = s.mesh.density * s.mesh.density * s.mesh.fine_zone * s.mesh.fine_zone
+        + (s.layer.thickness * s.layer.half_width).sqrt() / h;
+    elements * s.run.end_time / dt.max(1e-300)
+}
+
+/// Runs the cases of `study` into `out/cases/<id>/`, reusing cached ones unless `force`.
+/// `cases` is usually `study.expand()?`, or a subset of it.
+pub fn run_study(
+    study: &StudyDef,
+    cases: &[CaseSpec],
+    out: &Path,
+    options: &RunOptions,
+) -> Result<StudyRun> {
+    let start = Instant::now();
+    std::fs::create_dir_all(out.join("cases"))
+        .with_context(|| format!("creating {}", out.join("cases").display()))?;
+    let n = cases.len();
+    let slots: Vec<Mutex<Option<CaseResult>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let mut todo = Vec::new();
+    for (k, spec) in cases.iter().enumerate() {
+        let dir = case_dir(out, spec);
+        match (!options.force)
+            .then(|| cached_summary(&dir, spec, options.frames))
+            .flatten()
+        {
+            Some(summary) => {
+                put(
+                    &slots[k],
+                    CaseResult {
+                        spec: spec.clone(),
+                        dir,
+                        summary: Some(summary),
+                        error: None,
+                        cached: true,
+                    },
+                );
+            }
+            None => todo.push(k),
+        }
+    }
+    let cached = n - todo.len();
+    // Longest first: with a shared queue this keeps the last case from running alone.
+    todo.sort_by(|&a, &b| cost(&cases[b]).total_cmp(&cost(&cases[a])));
+    let display = Display::new(study, options.progress, todo.len(), cached);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let jobs = options.jobs.max(1).min(todo.len().max(1));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .context("starting the worker threads")?;
+    pool.scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|_| {
+                loop {
+                    let q = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&k) = todo.get(q) else { break };
+                    let spec = &cases[k];
+                    let result = run_one(study, spec, out, options, &display);
+                    let finished = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    display.finished(&result, finished);
+                    put(&slots[k], result);
+                }
+            });
+        }
+    });
+    display.close();
+    let results: Vec<CaseResult> = slots
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten())
+        .collect::<Option<_>>()
+        .context("a worker thread lost a case result")?;
+    Ok(StudyRun {
+        results,
+        computed: todo.len(),
+        cached,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn put(slot: &Mutex<Option<CaseResult>>, r: CaseResult) {
+    match slot.lock() {
+        Ok(mut g) => *g = Some(r),
+        Err(poisoned) => *poisoned.into_inner() = Some(r),
+    }
+}
+
+fn run_one(
+    study: &StudyDef,
+    spec: &CaseSpec,
+    out: &Path,
+    options: &RunOptions,
+    display: &Display,
+) -> CaseResult {
+    let dir = case_dir(out, spec);
+    let scene = scene_to_run(spec, options.frames);
+    let case_options = CaseOptions {
+        meta: Some(CaseMeta {
+            study: study.name.clone(),
+            id: spec.id.clone(),
+            hash: spec.hash.clone(),
+        }),
+        frame_json: true,
+    };
+    let bar = display.started(spec);
+    // A stale summary must not survive a partial rerun (it is rewritten last on success).
+    let _ = std::fs::remove_file(dir.join("summary.json"));
+    let _ = std::fs::remove_dir_all(dir.join("frames"));
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        crate::case::run_case_with(&scene, &dir, &case_options, |f| {
+            if let Some(b) = &bar {
+                b.set_position((f * 1000.0) as u64);
+            }
+        })
+    }));
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let (summary, error) = match run {
+        Ok(Ok(_)) => match std::fs::read_to_string(dir.join("summary.json"))
+            .context("reading back summary.json")
+            .and_then(|t| serde_json::from_str::<Summary>(&t).context("parsing summary.json"))
+        {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(format!("{e:#}"))),
+        },
+        Ok(Err(e)) => (None, Some(format!("{e:#}"))),
+        Err(panic) => {
+            let msg = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            (None, Some(format!("solver panicked: {msg}")))
+        }
+    };
+    CaseResult {
+        spec: spec.clone(),
+        dir,
+        summary,
+        error,
+        cached: false,
+    }
+}
+
+/// Progress output, shared by the workers.
+struct Display {
+    mode: Progress,
+    multi: Option<MultiProgress>,
+    total: Option<ProgressBar>,
+    todo: usize,
+}
+
+impl Display {
+    fn new(study: &StudyDef, mode: Progress, todo: usize, cached: usize) -> Self {
+        let note = if cached > 0 {
+            format!(" ({cached} cached)")
+        } else {
+            String::new()
+        };
+        match mode {
+            Progress::Bar => {
+                let multi = MultiProgress::new();
+                let total = multi.add(ProgressBar::new(todo as u64));
+                total.set_style(
+                    ProgressStyle::with_template(
+                        "{prefix} [{bar:30}] {pos}/{len} cases, {elapsed} elapsed, eta {eta}",
+                    )
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                total.set_prefix(format!("{}{note}", study.name));
+                total.tick();
+                Self {
+                    mode,
+                    multi: Some(multi),
+                    total: Some(total),
+                    todo,
+                }
+            }
+            Progress::Lines => {
+                eprintln!("{}: {todo} cases to run{note}", study.name);
+                Self {
+                    mode,
+                    multi: None,
+                    total: None,
+                    todo,
+                }
+            }
+            Progress::Quiet => Self {
+                mode,
+                multi: None,
+                total: None,
+                todo,
+            },
+        }
+    }
+
+    fn started(&self, spec: &CaseSpec) -> Option<ProgressBar> {
+        match self.mode {
+            Progress::Bar => {
+                let multi = self.multi.as_ref()?;
+                let bar = multi.add(ProgressBar::new(1000));
+                bar.set_style(
+                    ProgressStyle::with_template(
+                        "  {msg:28} [{bar:30}] {percent:>3}% {elapsed} elapsed, eta {eta}",
+                    )
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                bar.set_message(spec.id.clone());
+                Some(bar)
+            }
+            Progress::Lines => {
+                eprintln!("  start {}", spec.id);
+                None
+            }
+            Progress::Quiet => None,
+        }
+    }
+
+    fn finished(&self, r: &CaseResult, k: usize) {
+        let line = format!("[{k}/{}] {}", self.todo, describe(r));
+        match self.mode {
+            Progress::Bar => {
+                if let Some(t) = &self.total {
+                    t.println(&line);
+                    t.inc(1);
+                }
+            }
+            Progress::Lines => eprintln!("{line}"),
+            Progress::Quiet => {}
+        }
+    }
+
+    fn close(&self) {
+        if let Some(t) = &self.total {
+            t.finish_and_clear();
+        }
+    }
+}
+
+/// One line about a finished case: id, status, peak pressure, wall time.
+pub fn describe(r: &CaseResult) -> String {
+    match (&r.summary, &r.error) {
+        (Some(s), _) => format!(
+            "{}: {}{}, peak {:.3} MPa at t = {:.4} s, {} steps, {:.1} s",
+            r.spec.id,
+            r.status(),
+            s.reason
+                .as_deref()
+                .map(|x| format!(" ({x})"))
+                .unwrap_or_default(),
+            s.peak.pressure / 1e6,
+            s.peak.time,
+            s.counters.steps,
+            s.counters.wall_seconds
+        ),
+        (None, e) => format!(
+            "{}: error: {}",
+            r.spec.id,
+            e.as_deref().unwrap_or("unknown")
+        ),
+    }
+}

@@ -1,0 +1,793 @@
+//! Study files: a base scene plus axes over dotted scene paths, expanded into validated cases.
+//!
+//! A study file (TOML) looks like this:
+//!
+//! ```toml
+//! description = "The paper's three indenter widths"
+//! preset = "paper-b1.0"            # base scene (optional; default: the default scene)
+//!
+//! [scene]                          # inline changes to the base scene: any scene key
+//! run.end_time = 0.3
+//!
+//! [axes]                           # crossed with each other (cartesian product)
+//! indenter.width = [1.0, 0.6, 0.2]
+//!
+//! [[zip]]                          # axes in one zip group vary together
+//! numerics.safety_factor = [0.5, 0.9]
+//! bond.penalty_factor = [20.0, 50.0]
+//!
+//! [report]
+//! figures = [{ kind = "pressure-time" }, { kind = "pressure-area" }]
+//! ```
+//!
+//! [`StudyDef`] is the raw-to-resolved step: parsing checks the file's own keys, every scene path
+//! and every axis value against the scene (unknown keys, wrong types), and [`StudyDef::expand`]
+//! gives [`CaseSpec`]s whose scenes are validated. Nothing downstream re-validates.
+//!
+//! How paths are resolved: the base scene is serialised to a TOML table, each dotted path is set in
+//! it, and the table is deserialised back into a [`Scene`] (serde with `deny_unknown_fields`), so
+//! every scene field is an axis without a list of names here, including fields the solver adds
+//! later. A value that is a table replaces the whole sub-table (that is how tagged enums such as
+//! `numerics.damping = { kind = "local", alpha = 0.8 }` are switched).
+
+use crate::hash;
+use serde::{Deserialize, Serialize};
+use solver::Scene;
+use solver::scene::InvalidField;
+use std::path::Path;
+use toml::{Table, Value};
+
+/// The solver version that case hashes include: the crate version (shared by the workspace) plus
+/// a fingerprint of the solver's source, so that any change to the physics invalidates the cache.
+pub const SOLVER_VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    "+src.",
+    env!("SOLVER_FINGERPRINT")
+);
+
+/// A study file could not be used. Every variant names the file (or origin) and the key.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        /// The file.
+        file: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// TOML syntax, or an unknown key or wrong type among the study file's own keys.
+    #[error("{file}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// Where and what (line, column, key, toml's message).
+        message: String,
+    },
+    /// A dotted path that is not a scene field.
+    #[error("unknown key `{key}` in study {file}{hint}")]
+    UnknownKey {
+        /// The dotted path as written.
+        key: String,
+        /// The file.
+        file: String,
+        /// What the scene expected there, if known (`: expected one of ...`).
+        hint: String,
+    },
+    /// A value of the wrong type for its scene field.
+    #[error("study {file}: `{key}` = {value}: {message}")]
+    Type {
+        /// The dotted path.
+        key: String,
+        /// The offending value (TOML).
+        value: String,
+        /// The file.
+        file: String,
+        /// What was expected (serde's message, e.g. `invalid type: string "ten", expected f64`).
+        message: String,
+    },
+    /// An axis with an empty list of values.
+    #[error("study {file}: axis `{key}` has no values")]
+    EmptyAxis {
+        /// The axis.
+        key: String,
+        /// The file.
+        file: String,
+    },
+    /// An axis whose value is not an array.
+    #[error("study {file}: axis `{key}` must be an array of values, found {found}")]
+    NotAnArray {
+        /// The axis.
+        key: String,
+        /// The file.
+        file: String,
+        /// What was there.
+        found: String,
+    },
+    /// A zip group whose axes have different lengths.
+    #[error("study {file}: zip group {group} has axes of different lengths: {lengths}")]
+    ZipLength {
+        /// 1-based index of the `[[zip]]` group.
+        group: usize,
+        /// The file.
+        file: String,
+        /// `key: n` for each axis.
+        lengths: String,
+    },
+    /// The same path twice among the axes, or an override of an axis.
+    #[error("study {file}: `{key}` {what}")]
+    Duplicate {
+        /// The path.
+        key: String,
+        /// The file.
+        file: String,
+        /// How it was duplicated.
+        what: &'static str,
+    },
+    /// An unknown preset.
+    #[error("study {file}: unknown preset `{preset}`: expected one of {expected}")]
+    UnknownPreset {
+        /// The preset asked for.
+        preset: String,
+        /// The file.
+        file: String,
+        /// The presets there are.
+        expected: String,
+    },
+    /// A case whose scene fails validation (a value out of range, NaN).
+    #[error("study {file}: case `{case}`: {source}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// The case id.
+        case: String,
+        /// The field.
+        source: InvalidField,
+    },
+    /// A report figure that names something the study does not have.
+    #[error("study {file}: report figure `{figure}`: {message}")]
+    Figure {
+        /// The file.
+        file: String,
+        /// The figure kind.
+        figure: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// A figure of the report (one plot module each, see [`crate::plots`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Figure {
+    /// Pressure–time curves of every case (the paper's Fig. 9).
+    PressureTime,
+    /// Peak pressure against contact area, log–log, with the paper's points and field curves.
+    PressureArea,
+    /// Mesh convergence: the peak pressure against the fine element size h with the observed order.
+    Convergence,
+    /// Error against wall time and element-steps, with the Pareto front.
+    SpeedAccuracy,
+    /// Status of every case over two axes.
+    Stability {
+        /// Axis along x.
+        x: String,
+        /// Axis along y.
+        y: String,
+    },
+    /// The peak pressure against one axis, one line per value of another.
+    Trend {
+        /// Axis along x.
+        x: String,
+        /// Axis giving one line per value (optional).
+        series: Option<String>,
+    },
+    /// Element maps of each case's last frame: fragments and von Mises stress.
+    Frames,
+}
+
+impl Figure {
+    /// The kind as written in study files.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Figure::PressureTime => "pressure-time",
+            Figure::PressureArea => "pressure-area",
+            Figure::Convergence => "convergence",
+            Figure::SpeedAccuracy => "speed-accuracy",
+            Figure::Stability { .. } => "stability",
+            Figure::Trend { .. } => "trend",
+            Figure::Frames => "frames",
+        }
+    }
+}
+
+/// What the report shows.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSpec {
+    /// Figures, in order (default: pressure–time only).
+    #[serde(default)]
+    pub figures: Vec<Figure>,
+}
+
+/// The file as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: Option<String>,
+    description: Option<String>,
+    preset: Option<String>,
+    #[serde(default)]
+    scene: Table,
+    #[serde(default)]
+    axes: Table,
+    #[serde(default)]
+    zip: Vec<Table>,
+    #[serde(default)]
+    failures_expected: bool,
+    #[serde(default)]
+    report: Option<ReportSpec>,
+}
+
+/// One axis: a dotted scene path and its values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Dotted scene path, e.g. `indenter.width`.
+    pub key: String,
+    /// Its values, in the order written.
+    pub values: Vec<Value>,
+}
+
+/// A parsed and checked study: base scene, axes, report. [`StudyDef::expand`] gives its cases.
+#[derive(Clone, Debug)]
+pub struct StudyDef {
+    /// Name (the file stem or the built-in's name); names the output folders.
+    pub name: String,
+    /// What the study covers.
+    pub description: String,
+    /// Where it came from (a path, or `built-in study NAME`), for messages.
+    pub origin: String,
+    /// The base preset, if any.
+    pub preset: Option<String>,
+    /// The base scene (preset + inline changes + overrides).
+    pub base: Scene,
+    base_table: Table,
+    /// Dimensions of the grid, slowest first: a single axis, or the axes of one zip group.
+    pub dims: Vec<Vec<Axis>>,
+    /// Diverged cases are the point of the study (e.g. `stability`): they do not make the exit
+    /// code 1.
+    pub failures_expected: bool,
+    /// Base-scene overrides applied after parsing (`--set`), as `key = value` lines.
+    pub overrides: Vec<String>,
+    /// The report's figures.
+    pub report: ReportSpec,
+}
+
+/// One resolved case of a study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseSpec {
+    /// Position in the expansion (the row order of the results table).
+    pub index: usize,
+    /// Stable, filename-safe id built from the varying axes (`width-0.6`).
+    pub id: String,
+    /// Content hash: 16 hex digits of FNV-1a over the canonical scene and [`SOLVER_VERSION`].
+    pub hash: String,
+    /// The validated scene.
+    pub scene: Scene,
+    /// The value of every axis for this case, in axis order.
+    pub params: Vec<(String, Value)>,
+}
+
+impl StudyDef {
+    /// Reads a study file; its stem is the default name.
+    pub fn load(path: &Path) -> Result<Self, StudyError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
+            file: file.clone(),
+            source,
+        })?;
+        let stem = path
+            .file_stem()
+            .map_or("study".into(), |s| s.to_string_lossy().into_owned());
+        Self::parse(&text, &file, &stem)
+    }
+
+    /// Parses study TOML. `origin` names it in errors; `default_name` is used when the file has
+    /// no `name`.
+    pub fn parse(text: &str, origin: &str, default_name: &str) -> Result<Self, StudyError> {
+        let file = origin.to_string();
+        let raw: RawStudy = toml::from_str(text).map_err(|e| StudyError::Parse {
+            file: file.clone(),
+            message: located(text, &e),
+        })?;
+        let base = match &raw.preset {
+            None => Scene::default(),
+            Some(p) => Scene::preset(p).ok_or_else(|| StudyError::UnknownPreset {
+                preset: p.clone(),
+                file: file.clone(),
+                expected: Scene::PRESETS.join(", "),
+            })?,
+        };
+        let mut base_table = Table::try_from(&base).map_err(|e| StudyError::Parse {
+            file: file.clone(),
+            message: format!("cannot serialise the base scene: {e}"),
+        })?;
+        let mut leaves = Vec::new();
+        flatten_leaves(&raw.scene, "", &mut leaves);
+        for (key, value) in leaves {
+            set_checked(&mut base_table, &key, value, &format!("scene.{key}"), &file)?;
+        }
+        let base = to_scene(&base_table).map_err(|e| StudyError::Parse {
+            file: file.clone(),
+            message: e.message().to_string(),
+        })?;
+
+        let mut dims = Vec::new();
+        for axis in flatten_axes(&raw.axes, "", &file)? {
+            dims.push(vec![axis]);
+        }
+        for (g, group) in raw.zip.iter().enumerate() {
+            let axes = flatten_axes(group, "", &file)?;
+            if axes.is_empty() {
+                continue;
+            }
+            let n = axes[0].values.len();
+            if axes.iter().any(|a| a.values.len() != n) {
+                return Err(StudyError::ZipLength {
+                    group: g + 1,
+                    file,
+                    lengths: axes
+                        .iter()
+                        .map(|a| format!("`{}`: {}", a.key, a.values.len()))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            }
+            dims.push(axes);
+        }
+        let mut seen = std::collections::HashSet::new();
+        for axis in dims.iter().flatten() {
+            if !seen.insert(axis.key.as_str()) {
+                return Err(StudyError::Duplicate {
+                    key: axis.key.clone(),
+                    file,
+                    what: "is given twice among the axes",
+                });
+            }
+            for v in &axis.values {
+                let mut t = base_table.clone();
+                set_checked(&mut t, &axis.key, v.clone(), &axis.key, &file)?;
+            }
+        }
+        let report = raw.report.unwrap_or_else(|| ReportSpec {
+            figures: vec![Figure::PressureTime],
+        });
+        let study = Self {
+            name: raw.name.unwrap_or_else(|| default_name.to_string()),
+            description: raw.description.unwrap_or_default(),
+            origin: file,
+            preset: raw.preset,
+            base,
+            base_table,
+            dims,
+            failures_expected: raw.failures_expected,
+            overrides: Vec::new(),
+            report,
+        };
+        study.check_figures()?;
+        Ok(study)
+    }
+
+    fn check_figures(&self) -> Result<(), StudyError> {
+        for fig in &self.report.figures {
+            let named: Vec<&String> = match fig {
+                Figure::Stability { x, y } => vec![x, y],
+                Figure::Trend { x, series } => std::iter::once(x).chain(series).collect(),
+                _ => Vec::new(),
+            };
+            for key in named {
+                if self.axis(key).is_none() {
+                    return Err(StudyError::Figure {
+                        file: self.origin.clone(),
+                        figure: fig.kind(),
+                        message: format!("`{key}` is not an axis of the study"),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Changes the base scene (`--set key=value`); an axis cannot be overridden.
+    pub fn set(&mut self, key: &str, value: Value) -> Result<(), StudyError> {
+        if self.axis(key).is_some() {
+            return Err(StudyError::Duplicate {
+                key: key.to_string(),
+                file: self.origin.clone(),
+                what: "is an axis of this study; --set changes the base scene only",
+            });
+        }
+        let mut t = self.base_table.clone();
+        let line = format!("{key} = {value}");
+        set_checked(&mut t, key, value, key, &self.origin)?;
+        for axis in self.dims.iter().flatten() {
+            for v in &axis.values {
+                let mut c = t.clone();
+                set_checked(&mut c, &axis.key, v.clone(), &axis.key, &self.origin)?;
+            }
+        }
+        self.base = to_scene(&t).map_err(|e| StudyError::Parse {
+            file: self.origin.clone(),
+            message: e.message().to_string(),
+        })?;
+        self.base_table = t;
+        self.overrides.push(line);
+        Ok(())
+    }
+
+    /// The axis with this key.
+    pub fn axis(&self, key: &str) -> Option<&Axis> {
+        self.axes().find(|a| a.key == key)
+    }
+
+    /// All axes, in grid order.
+    pub fn axes(&self) -> impl Iterator<Item = &Axis> {
+        self.dims.iter().flatten()
+    }
+
+    /// Axes with more than one value (they make the case ids).
+    pub fn varying_axes(&self) -> Vec<&Axis> {
+        self.axes().filter(|a| a.values.len() > 1).collect()
+    }
+
+    /// Number of cases (the product of the dimension lengths).
+    pub fn len(&self) -> usize {
+        self.dims.iter().map(|d| d[0].values.len()).product()
+    }
+
+    /// True if the grid has no cases (never: an empty axis is an error).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Short names of the varying axes for ids and labels: the shortest dotted suffix that is
+    /// unique among them (`indenter.width` → `width`).
+    pub fn short_names(&self) -> Vec<(String, String)> {
+        let keys: Vec<&str> = self.varying_axes().iter().map(|a| a.key.as_str()).collect();
+        keys.iter()
+            .map(|k| (k.to_string(), short_name(k, &keys)))
+            .collect()
+    }
+
+    /// Expands the grid (first dimension slowest) into validated cases with ids and hashes.
+    pub fn expand(&self) -> Result<Vec<CaseSpec>, StudyError> {
+        let short = self.short_names();
+        let mut cases = Vec::with_capacity(self.len());
+        let lens: Vec<usize> = self.dims.iter().map(|d| d[0].values.len()).collect();
+        for index in 0..self.len() {
+            // Mixed-radix digits of `index`, last dimension fastest.
+            let mut rem = index;
+            let mut digits = vec![0; lens.len()];
+            for (d, &n) in lens.iter().enumerate().rev() {
+                digits[d] = rem % n;
+                rem /= n;
+            }
+            let mut table = self.base_table.clone();
+            let mut params = Vec::new();
+            let mut pieces = Vec::new();
+            for (dim, &i) in self.dims.iter().zip(&digits) {
+                for axis in dim {
+                    let v = axis.values[i].clone();
+                    if let Some((_, s)) = short.iter().find(|(k, _)| *k == axis.key) {
+                        pieces.push(format!("{s}-{}", id_value(&v)));
+                    }
+                    set_path(&mut table, &axis.key, v.clone()).map_err(|what| {
+                        StudyError::UnknownKey {
+                            key: axis.key.clone(),
+                            file: self.origin.clone(),
+                            hint: format!(": {what}"),
+                        }
+                    })?;
+                    params.push((axis.key.clone(), v));
+                }
+            }
+            let id = if pieces.is_empty() {
+                "base".to_string()
+            } else {
+                sanitise(&pieces.join("_"))
+            };
+            let scene = to_scene(&table).map_err(|e| StudyError::Type {
+                key: params
+                    .iter()
+                    .map(|(k, _)| k.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                value: format!("(case `{id}`)"),
+                file: self.origin.clone(),
+                message: e.message().to_string(),
+            })?;
+            scene.validate().map_err(|source| StudyError::Invalid {
+                file: self.origin.clone(),
+                case: id.clone(),
+                source,
+            })?;
+            let hash = case_hash(&scene);
+            cases.push(CaseSpec {
+                index,
+                id,
+                hash,
+                scene,
+                params,
+            });
+        }
+        // Distinct values can sanitise to the same id: disambiguate with the hash.
+        let mut count = std::collections::HashMap::new();
+        for c in &cases {
+            *count.entry(c.id.clone()).or_insert(0) += 1;
+        }
+        for c in &mut cases {
+            if count[&c.id] > 1 {
+                c.id = format!("{}-{}", c.id, &c.hash[..8]);
+            }
+        }
+        Ok(cases)
+    }
+}
+
+/// The canonical text a case hash covers: the resolved scene as TOML (fields in declaration
+/// order, floats in shortest round-trip form) without `run.frames` (frames observe, they do not
+/// change results), then the solver version.
+pub fn canonical(scene: &Scene) -> String {
+    let mut s = scene.clone();
+    s.run.frames.clear();
+    let text = toml::to_string(&s).unwrap_or_else(|e| format!("unserialisable scene: {e}"));
+    format!("{text}\n# solver {SOLVER_VERSION}\n")
+}
+
+/// The content hash of a case: [`hash::fnv1a_hex`] of [`canonical`].
+pub fn case_hash(scene: &Scene) -> String {
+    hash::fnv1a_hex(canonical(scene).as_bytes())
+}
+
+/// A value as it appears in an id: numbers compactly (`1.0`, `0.25`, `1e10`), strings as they
+/// are, tables and arrays as their values joined by `-`.
+pub fn id_value(v: &Value) -> String {
+    match v {
+        Value::Integer(i) => i.to_string(),
+        Value::Float(f) => format_number(*f),
+        Value::String(s) => s.clone(),
+        Value::Boolean(b) => b.to_string(),
+        Value::Datetime(d) => d.to_string(),
+        Value::Array(a) => a.iter().map(id_value).collect::<Vec<_>>().join("-"),
+        Value::Table(t) => t.values().map(id_value).collect::<Vec<_>>().join("-"),
+    }
+}
+
+/// A float in a compact, round-trip form: `1.0`, `0.25`, `1e10`, `2.5e-5`.
+pub fn format_number(f: f64) -> String {
+    let a = f.abs();
+    if !f.is_finite() {
+        format!("{f}")
+    } else if f.fract() == 0.0 && a < 1e6 {
+        format!("{f:.1}")
+    } else if !(1e-4..1e6).contains(&a) {
+        format!("{f:e}")
+    } else {
+        format!("{f}")
+    }
+}
+
+/// Keeps `[A-Za-z0-9._-]`; anything else becomes `-`.
+pub fn sanitise(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+fn short_name(key: &str, keys: &[&str]) -> String {
+    let segs: Vec<&str> = key.split('.').collect();
+    for n in 1..=segs.len() {
+        let suffix = segs[segs.len() - n..].join(".");
+        let clash = keys
+            .iter()
+            .filter(|k| **k != key)
+            .any(|k| k == &suffix || k.ends_with(&format!(".{suffix}")));
+        if !clash {
+            return suffix;
+        }
+    }
+    key.to_string()
+}
+
+/// A toml error with its line, column and the text of that line, when it has a span.
+fn located(text: &str, e: &toml::de::Error) -> String {
+    let at = e.span().map_or(String::new(), |span| {
+        let start = span.start.min(text.len());
+        let before = &text[..start];
+        let line_no = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let col = start - line_start + 1;
+        let line = text[line_start..].lines().next().unwrap_or("").trim();
+        format!("line {line_no}, column {col} (`{line}`): ")
+    });
+    format!("{at}{}", e.message().trim_end())
+}
+
+/// Leaves of an inline scene table as dotted paths. A table with a `kind` key (a tagged enum) is
+/// one leaf: it replaces the whole sub-table.
+fn flatten_leaves(table: &Table, prefix: &str, out: &mut Vec<(String, Value)>) {
+    for (k, v) in table {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Table(t) if !t.contains_key("kind") => flatten_leaves(t, &key, out),
+            _ => out.push((key, v.clone())),
+        }
+    }
+}
+
+/// Axes of an `[axes]` table or a `[[zip]]` group: every array is an axis, nested tables give the
+/// dotted path.
+fn flatten_axes(table: &Table, prefix: &str, file: &str) -> Result<Vec<Axis>, StudyError> {
+    let mut out = Vec::new();
+    for (k, v) in table {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Array(a) if a.is_empty() => {
+                return Err(StudyError::EmptyAxis {
+                    key,
+                    file: file.to_string(),
+                });
+            }
+            Value::Array(a) => out.push(Axis {
+                key,
+                values: a.clone(),
+            }),
+            Value::Table(t) => out.extend(flatten_axes(t, &key, file)?),
+            other => {
+                return Err(StudyError::NotAnArray {
+                    key,
+                    file: file.to_string(),
+                    found: format!("{} `{other}`", other.type_str()),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Sets a dotted path, creating missing sections. Fails where a segment is a value, not a section.
+fn set_path(table: &mut Table, key: &str, value: Value) -> Result<(), String> {
+    let segs: Vec<&str> = key.split('.').collect();
+    let mut t = table;
+    for (i, seg) in segs[..segs.len() - 1].iter().enumerate() {
+        let entry = t
+            .entry(seg.to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
+        t = match entry {
+            Value::Table(inner) => inner,
+            other => {
+                return Err(format!(
+                    "`{}` is a {}, not a section",
+                    segs[..=i].join("."),
+                    other.type_str()
+                ));
+            }
+        };
+    }
+    if let Some(last) = segs.last() {
+        t.insert(last.to_string(), value);
+    }
+    Ok(())
+}
+
+/// True if every segment of the path exists in the table.
+fn path_exists(table: &Table, key: &str) -> bool {
+    let mut t = table;
+    let segs: Vec<&str> = key.split('.').collect();
+    for (i, seg) in segs.iter().enumerate() {
+        match t.get(*seg) {
+            None => return false,
+            Some(Value::Table(inner)) => t = inner,
+            Some(_) => return i + 1 == segs.len(),
+        }
+    }
+    true
+}
+
+fn to_scene(table: &Table) -> Result<Scene, toml::de::Error> {
+    table.clone().try_into()
+}
+
+/// Sets `key` to `value` in `table` and checks that the result is still a scene: a path that is
+/// not a scene field is [`StudyError::UnknownKey`], a value of the wrong type
+/// [`StudyError::Type`]. `shown` is the key as the user wrote it.
+fn set_checked(
+    table: &mut Table,
+    key: &str,
+    value: Value,
+    shown: &str,
+    file: &str,
+) -> Result<(), StudyError> {
+    let existed = path_exists(table, key);
+    let shown_value = value.to_string();
+    set_path(table, key, value).map_err(|what| StudyError::UnknownKey {
+        key: shown.to_string(),
+        file: file.to_string(),
+        hint: format!(": {what}"),
+    })?;
+    match to_scene(table) {
+        Ok(_) => Ok(()),
+        Err(e) if !existed || e.message().starts_with("unknown field") => {
+            // A field that the serialised scene did not have and that serde does not accept.
+            let msg = e.message().trim_end();
+            let hint = msg
+                .find("expected")
+                .map_or(String::new(), |i| format!(" ({})", &msg[i..]));
+            Err(StudyError::UnknownKey {
+                key: shown.to_string(),
+                file: file.to_string(),
+                hint,
+            })
+        }
+        Err(e) => Err(StudyError::Type {
+            key: shown.to_string(),
+            value: shown_value,
+            file: file.to_string(),
+            message: e.message().trim_end().to_string(),
+        }),
+    }
+}
+
+/// Parses the value of `--set key=value` as TOML; a bare word is a string.
+pub fn parse_override(arg: &str) -> Result<(String, Value), String> {
+    let (key, text) = arg
+        .split_once('=')
+        .ok_or_else(|| format!("`{arg}`: expected KEY=VALUE, e.g. mesh.density=4"))?;
+    let key = key.trim().to_string();
+    let text = text.trim();
+    let value = toml::from_str::<Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| Value::String(text.to_string()));
+    Ok((key, value))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_ids_are_compact() {
+        assert_eq!(format_number(1.0), "1.0");
+        assert_eq!(format_number(0.6), "0.6");
+        assert_eq!(format_number(1e10), "1e10");
+        assert_eq!(format_number(2.5e-5), "2.5e-5");
+        assert_eq!(sanitise("a b/c=d"), "a-b-c-d");
+    }
+
+    #[test]
+    fn short_names_are_unique_suffixes() {
+        let keys = [
+            "indenter.width",
+            "layer.half_width",
+            "contact.skin",
+            "foo.skin",
+        ];
+        assert_eq!(short_name("indenter.width", &keys), "width");
+        assert_eq!(short_name("contact.skin", &keys), "contact.skin");
+    }
+}

@@ -1,0 +1,179 @@
+//! The runner: cache and resume, recomputing only what changed, determinism across thread counts,
+//! and failure isolation.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::PathBuf;
+use studies::runner::{RunOptions, run_study};
+use studies::study::StudyDef;
+
+/// Four small cases (15 m layer, density 3, 3 ms): about a tenth of a second each.
+const SMALL: &str = r#"
+[scene]
+layer = { thickness = 15.0, half_width = 15.0 }
+mesh.density = 3
+run = { end_time = 0.003, output_interval = 0.0005 }
+[axes]
+indenter.width = [1.0, 0.6]
+bond.penalty_factor = [20.0, 50.0]
+"#;
+
+fn tempdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("indent-runner-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn small(text: &str) -> StudyDef {
+    StudyDef::parse(text, "small.toml", "small").unwrap()
+}
+
+fn options(jobs: usize) -> RunOptions {
+    RunOptions {
+        jobs,
+        ..RunOptions::default()
+    }
+}
+
+/// A study interrupted after two of its four cases (simulated by running only those) resumes
+/// without recomputing them: the rerun computes the other two, takes two from the cache, and a
+/// third run computes nothing. `--force` recomputes all.
+#[test]
+fn interrupted_study_resumes_without_recomputing() {
+    let out = tempdir("resume");
+    let study = small(SMALL);
+    let cases = study.expand().unwrap();
+    let first = run_study(&study, &cases[..2], &out, &options(2)).unwrap();
+    assert_eq!((first.computed, first.cached), (2, 0));
+    let stamp = |i: usize| {
+        std::fs::metadata(out.join("cases").join(&cases[i].id).join("summary.json"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let before = stamp(0);
+    let resumed = run_study(&study, &cases, &out, &options(2)).unwrap();
+    assert_eq!((resumed.computed, resumed.cached), (2, 2));
+    assert_eq!(stamp(0), before, "a finished case was rewritten");
+    assert!(resumed.results[..2].iter().all(|r| r.cached));
+    assert!(resumed.results[2..].iter().all(|r| !r.cached));
+    let again = run_study(&study, &cases, &out, &options(2)).unwrap();
+    assert_eq!((again.computed, again.cached), (0, 4));
+    let forced = run_study(
+        &study,
+        &cases,
+        &out,
+        &RunOptions {
+            force: true,
+            ..options(2)
+        },
+    )
+    .unwrap();
+    assert_eq!((forced.computed, forced.cached), (4, 0));
+}
+
+/// Changing one axis value recomputes only the cases that use it.
+#[test]
+fn changed_parameter_recomputes_only_affected_cases() {
+    let out = tempdir("changed");
+    let study = small(SMALL);
+    let cases = study.expand().unwrap();
+    run_study(&study, &cases, &out, &options(2)).unwrap();
+    let changed = small(&SMALL.replace("[20.0, 50.0]", "[20.0, 40.0]"));
+    let cases = changed.expand().unwrap();
+    let run = run_study(&changed, &cases, &out, &options(2)).unwrap();
+    assert_eq!((run.computed, run.cached), (2, 2));
+    for r in &run.results {
+        let uses = r.spec.scene.bond.penalty_factor == 40.0;
+        assert_eq!(r.cached, !uses, "{}", r.spec.id);
+    }
+}
+
+/// The results table is identical (apart from wall-clock columns) with one and two jobs.
+#[test]
+fn results_table_is_identical_with_one_and_two_jobs() {
+    let study = small(SMALL);
+    let cases = study.expand().unwrap();
+    let csv = |jobs: usize| {
+        let out = tempdir(&format!("jobs{jobs}"));
+        let run = run_study(&study, &cases, &out, &options(jobs)).unwrap();
+        let df = studies::results::table(&study, &run.results).unwrap();
+        let mut df = studies::results::without_timings(&df);
+        let mut buf = Vec::new();
+        use polars::prelude::SerWriter;
+        polars::prelude::CsvWriter::new(&mut buf)
+            .finish(&mut df)
+            .unwrap();
+        String::from_utf8(buf).unwrap()
+    };
+    let (one, two) = (csv(1), csv(2));
+    assert_eq!(one, two);
+    assert_eq!(one.lines().count(), 5, "{one}");
+}
+
+/// A case that blows up (a time step 2.5 times the critical one) is a row with status `diverged`
+/// or `degenerate` (an element inverts first); the other cases finish, and the results and report are still written.
+#[test]
+fn diverged_case_is_a_row_not_an_abort() {
+    let out = tempdir("diverge");
+    let study = small(
+        r#"
+        [scene]
+        layer = { thickness = 15.0, half_width = 15.0 }
+        mesh.density = 3
+        run = { end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0 }
+        [axes]
+        numerics.safety_factor = [0.8, 2.5]
+        "#,
+    );
+    let cases = study.expand().unwrap();
+    let run = run_study(&study, &cases, &out, &options(2)).unwrap();
+    let statuses: Vec<String> = run.results.iter().map(|r| r.status()).collect();
+    assert_eq!(statuses[0], "finished");
+    assert!(
+        statuses[1] == "diverged" || statuses[1] == "degenerate",
+        "{statuses:?}"
+    );
+    assert_eq!(run.failed(), 1);
+    let df = studies::results::table(&study, &run.results).unwrap();
+    assert_eq!(df.height(), 2);
+    let report = studies::report::write(
+        &study,
+        &run,
+        &studies::report::ReportOptions {
+            dir: out.join("report"),
+            command: "test".into(),
+        },
+    )
+    .unwrap();
+    let md = std::fs::read_to_string(report).unwrap();
+    assert!(md.contains(&statuses[1]), "{md}");
+    for f in ["results.parquet", "results.csv", "pressure_time.svg"] {
+        assert!(out.join("report").join(f).is_file(), "{f}");
+    }
+}
+
+/// results.parquet and results.csv read back as the same table.
+#[test]
+fn parquet_and_csv_hold_the_results_table() {
+    use polars::prelude::*;
+    let out = tempdir("parquet");
+    let study = small(SMALL);
+    let cases = study.expand().unwrap();
+    let run = run_study(&study, &cases[..1], &out, &options(1)).unwrap();
+    let df = studies::results::table(&study, &run.results).unwrap();
+    studies::results::write(&df, &out).unwrap();
+    let back = LazyFrame::scan_parquet(
+        PlRefPath::new(out.join("results.parquet").to_str().unwrap()),
+        ScanArgsParquet::default(),
+    )
+    .unwrap()
+    .collect()
+    .unwrap();
+    assert_eq!(back.height(), 1);
+    assert_eq!(back.get_column_names(), df.get_column_names());
+    let csv = studies::results::read_csv(&out.join("results.csv")).unwrap();
+    assert_eq!(csv.width(), df.width());
+    let p = studies::results::f64s(&back, "p_peak_mpa").unwrap();
+    assert_eq!(p, studies::results::f64s(&df, "p_peak_mpa").unwrap());
+}
