@@ -8,8 +8,16 @@ use std::sync::Mutex;
 fn main() {
     let mut cases = Vec::new();
     for (label, curve, measure) in [
-        ("exponential / element", SizeStrength::default(), SizeMeasure::Element),
-        ("exponential / fragment", SizeStrength::default(), SizeMeasure::Fragment),
+        (
+            "exponential / element",
+            SizeStrength::default(),
+            SizeMeasure::Element,
+        ),
+        (
+            "exponential / fragment",
+            SizeStrength::default(),
+            SizeMeasure::Fragment,
+        ),
         ("constant", SizeStrength::Constant, SizeMeasure::Element),
     ] {
         for b in [1.0, 0.6, 0.2] {
@@ -27,9 +35,9 @@ fn main() {
     let results = Mutex::new(Vec::new());
     std::thread::scope(|sc| {
         for _ in 0..2 {
-            sc.spawn(|| loop {
-                let Some((k, (label, b, scene))) = queue.lock().ok().and_then(|mut q| q.pop()) else { break };
-                let mut sim = Simulation::new(&scene).expect("valid scene");
+            sc.spawn(|| {
+                while let Some((k, (label, b, scene))) = queue.lock().ok().and_then(|mut q| q.pop()) {
+                let Ok(mut sim) = Simulation::new(&scene) else { continue };
                 let out = sim.run(&mut Silent);
                 let last = out.history.last().copied().unwrap_or_default();
                 if let Ok(mut r) = results.lock() {
@@ -39,12 +47,15 @@ fn main() {
                         out.counters.wall_seconds, out.counters.element_steps_per_second
                     )));
                 }
+                }
             });
         }
     });
     let mut r = results.into_inner().unwrap_or_default();
     r.sort();
-    println!("| curve / measure | B m | peak MPa | t_peak s | status | bonds broken | splits | wall s | el-steps/s |");
+    println!(
+        "| curve / measure | B m | peak MPa | t_peak s | status | bonds broken | splits | wall s | el-steps/s |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     for (_, line) in r {
         println!("{line}");

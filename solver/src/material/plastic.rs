@@ -63,7 +63,8 @@
 //! steady overstress solves `γ H Φ(F_ss/F0) = a · C_p ε̇`: `F_ss = τ a · C_p ε̇` for linear Φ and
 //! `F_ss = F0 (a · C_p ε̇/(γ H))^{1/N}` for Φ = (F/F0)^N. With F0 of the order of the yield stress
 //! and ε̇ ~ v/B = 0.1 /s the overstress is about `F0 ε̇/γ` ≈ 10 × F0: the rate effect dominates the
-//! strength. The paper does not give F0; it is [`Plastic::reference_stress`].
+//! strength (pure shear at ε̇_xy = 0.1 /s: `a · C_p ε̇ = 2μ ε̇`, F_ss = 14.2 MPa ≈ 11 F0 for the
+//! defaults). The paper does not give F0; it is [`Plastic::reference_stress`].
 //!
 //! **Update used here** (all unconditionally stable):
 //!
@@ -79,14 +80,17 @@
 //!   consistent and the update is continuous across corner boundaries;
 //! * power law Φ = (F/F0)^N (N ≥ 1): backward Euler, `F + γΔt H (F/F0)^N = F_tr`, solved by a scalar
 //!   Newton iteration started from an upper bound of the root (monotone for this convex increasing
-//!   residual). At corners, backward Euler for all surfaces: a 2×2 Newton iteration with line
-//!   search on the equivalent convex potential in principal stress space;
+//!   residual). At corners, backward Euler for all surfaces at once: Newton's method with a line
+//!   search on the equivalent strictly convex potential of the principal plastic increment (two
+//!   unknowns), started from the best of the trial, the single-surface return and a
+//!   rate-independent estimate (for steps long against τ);
 //! * rate-independent (γ → ∞, [`Mode::RateIndependent`]): plain closest-point return mapping,
 //!   `F_{n+1} = 0` on the active set (D = 0; the corner system is Koiter's 2×2).
 //!
-//! Active sets are enumerated (single surfaces first) and accepted only if consistent: every
-//! `Δλ_i ≥ 0` on the set and every surface off the set satisfied after the return (otherwise the
-//! set is dropped and the next one solved). The plastic increment is mapped back to the tensor
+//! Active sets are enumerated (the set the trial violates first when it has several surfaces, then
+//! single surfaces, then larger sets) and accepted only if consistent: every `Δλ_i ≥ 0` on the set
+//! and every surface off the set satisfied after the return (otherwise the set is dropped and the
+//! next one solved). The plastic increment is mapped back to the tensor
 //! with the trial's principal directions, `Δεp = Δεp_1 n1⊗n1 + Δεp_2 n2⊗n2`, and the returned
 //! stress is `C : (ε − εp_new)` exactly.
 
@@ -282,6 +286,22 @@ pub fn principal(t: &Mat2) -> Principal {
     }
 }
 
+/// `x^n`, with the much cheaper `powi` for integer exponents.
+#[inline(always)]
+fn pow(x: Real, n: Real) -> Real {
+    if n == n.round() && n.abs() <= 64.0 {
+        x.powi(n as i32)
+    } else {
+        x.powf(n)
+    }
+}
+
+/// `x > 0` (false for NaN).
+#[inline(always)]
+fn positive(x: Real) -> bool {
+    x > 0.0
+}
+
 /// Number of yield surfaces in principal space: shear, mirrored shear, cut-off on σ1, on σ2.
 const NS: usize = 4;
 
@@ -319,9 +339,9 @@ impl Surfaces {
     /// Plastic strain increment `Σ Δλ_i a_i` in principal space.
     fn plastic_increment(&self, dl: &[Real; NS]) -> [Real; 2] {
         let mut e = [0.0; 2];
-        for i in 0..NS {
-            e[0] += dl[i] * self.a[i][0];
-            e[1] += dl[i] * self.a[i][1];
+        for (d, a) in dl.iter().zip(&self.a) {
+            e[0] += d * a[0];
+            e[1] += d * a[1];
         }
         e
     }
@@ -352,17 +372,18 @@ fn solve_small(
 ) -> Option<[Real; NS]> {
     for k in 0..n {
         let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
-        if !(a[p][k].abs() > 1e-12 * scale) {
+        if !positive(a[p][k].abs() - 1e-12 * scale) {
             return None;
         }
         a.swap(k, p);
         b.swap(k, p);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            for j in k..n {
-                a[i][j] -= f * a[k][j];
+        let (pivot, bk) = (a[k], b[k]);
+        for (row, bi) in a[k + 1..n].iter_mut().zip(&mut b[k + 1..n]) {
+            let f = row[k] / pivot[k];
+            for (x, y) in row[k..n].iter_mut().zip(&pivot[k..n]) {
+                *x -= f * y;
             }
-            b[i] -= f * b[k];
+            *bi -= f * bk;
         }
     }
     let mut x = [0.0; NS];
@@ -376,8 +397,9 @@ fn solve_small(
 /// How the multipliers of one return are found.
 #[derive(Clone, Copy)]
 enum Law {
-    /// Linear Φ (exponential / fitted backward Euler) or rate-independent: `D_ii` per surface.
-    Linear { d: [Real; NS], exp: [Real; NS] },
+    /// Linear Φ (exponential / fitted backward Euler) or rate-independent: `D_ii` and the decay
+    /// `1 − exp(−Δt/τ_i)` per surface.
+    Linear { d: [Real; NS], decay: [Real; NS] },
     /// Power law, backward Euler: `γΔt`, F0, N.
     Power { gdt: Real, f0: Real, n: Real },
 }
@@ -425,10 +447,13 @@ impl Plastic {
 
     /// Stress update of one element for one time step.
     ///
-    /// `strain` is the total corotated small strain ε = U − I, `dt` the step (s), `strength_scale`
-    /// s ≥ 1 the size factor on the peak c and T. Returns the corotated stress (Pa, tension
-    /// positive) and advances `state`; call it exactly once per element per step. Elastic steps
-    /// return `C : (ε − εp)` exactly and leave the state untouched.
+    /// `strain` is the total corotated small strain ε = U − I (symmetric), `dt` the step (s),
+    /// `strength_scale` s ≥ 1 the size factor on the peak c and T. Returns the corotated stress
+    /// (Pa, tension positive), always equal to `C : (ε − εp_new)`, and advances `state`: call it
+    /// exactly once per element per step (a force evaluation that does not advance time must use
+    /// `elastic.stress(&state.elastic_strain(ε))` instead). Elastic steps return `C : (ε − εp)`
+    /// exactly and leave the state untouched. In viscoplastic mode `dt ≤ 0` gives no flow (the
+    /// softening switch still happens); the rate-independent mode ignores `dt`.
     pub fn update(
         &self,
         elastic: &Elastic,
@@ -457,29 +482,30 @@ impl Plastic {
         let law = match (self.mode, self.flow) {
             (Mode::RateIndependent, _) => Law::Linear {
                 d: [0.0; NS],
-                exp: [0.0; NS],
+                decay: [1.0; NS],
             },
-            (Mode::Viscoplastic, _) if !(dt > 0.0) => return trial,
+            (Mode::Viscoplastic, _) if !positive(dt) => return trial,
             (Mode::Viscoplastic, Flow::Linear) => {
                 let mut d = [0.0; NS];
-                let mut exp = [0.0; NS];
+                let mut decay = [0.0; NS];
                 for i in 0..NS {
                     let h = surfaces.h[i][i];
                     // Δt/τ_i with τ_i = F0/(γ H_ii).
                     let x = strength.fluidity * h * dt / self.reference_stress;
                     d[i] = h / x.exp_m1();
-                    exp[i] = (-x).exp();
+                    decay[i] = -(-x).exp_m1();
                 }
-                Law::Linear { d, exp }
+                Law::Linear { d, decay }
             }
             (Mode::Viscoplastic, Flow::Power { exponent }) => Law::Power {
-                gdt: strength.fluidity * dt,
+                // Capped where the step is rate-independent to round-off, against overflow.
+                gdt: (strength.fluidity * dt).min(1e100),
                 f0: self.reference_stress,
                 n: exponent,
             },
         };
         let scale = major.abs() + minor.abs() + surfaces.r.iter().fold(0.0, |a: Real, &b| a.max(b));
-        let e = return_map(&surfaces, law, sig_tr, &f_tr, scale, m, l);
+        let e = return_map(&surfaces, law, &f_tr, scale, (m, l));
 
         // Back to the tensor with the trial's principal directions.
         let n1 = principal(&trial).direction;
@@ -563,50 +589,118 @@ impl Plastic {
 fn return_map(
     s: &Surfaces,
     law: Law,
-    sig_tr: [Real; 2],
     f_tr: &[Real; NS],
     scale: Real,
-    m: Real,
-    l: Real,
+    moduli: (Real, Real),
 ) -> [Real; 2] {
     let tol = 1e-12 * scale;
-    let mut best = ([0.0; NS], Real::INFINITY);
-    // Single surfaces first, then larger sets (several only for corners and large overstresses).
-    for size in 1..=NS as u32 {
-        for mask in 1..(1usize << NS) {
-            if mask.count_ones() != size || !(0..NS).any(|i| mask & (1 << i) != 0 && f_tr[i] > 0.0)
-            {
-                continue;
-            }
-            let Some(dl) = solve_set(s, law, mask, f_tr) else {
-                continue;
+    let (dl, consistent) = multipliers(s, law, f_tr, tol);
+    match law {
+        Law::Power { gdt, f0, n } if !consistent => {
+            // No single surface is consistent: backward Euler on all surfaces at once, started
+            // from the best of the trial, the best single-surface return and (for steps long
+            // against the relaxation time) the rate-independent return with each active
+            // overstress set to its estimate F0 (Δλ/γΔt)^{1/N}.
+            let ri = Law::Linear {
+                d: [0.0; NS],
+                decay: [1.0; NS],
             };
-            let v = s.violation(mask, &dl, f_tr);
-            if v <= tol {
-                return s.plastic_increment(&dl);
-            }
-            if v < best.1 {
-                best = (dl, v);
-            }
+            let (dl_ri, _) = multipliers(s, ri, f_tr, tol);
+            let stiff = stiff_start(s, &dl_ri, f_tr, (gdt, f0, n), moduli);
+            let starts = [[0.0; 2], s.plastic_increment(&dl), stiff];
+            power_corner(s, (gdt, f0, n), f_tr, &starts, moduli)
         }
-        if let Law::Power { gdt, f0, n } = law {
-            // No single surface is consistent: backward Euler on all surfaces at once.
-            let start = s.plastic_increment(&best.0);
-            return power_corner(s, gdt, f0, n, sig_tr, start, m, l);
+        _ => s.plastic_increment(&dl),
+    }
+}
+
+/// Multipliers of the first consistent active set, and whether one was found (otherwise the
+/// least inconsistent). Power law: single surfaces only.
+fn multipliers(s: &Surfaces, law: Law, f_tr: &[Real; NS], tol: Real) -> ([Real; NS], bool) {
+    let violated: usize = (0..NS).filter(|&i| f_tr[i] > 0.0).map(|i| 1 << i).sum();
+    let mut best = ([0.0; NS], Real::INFINITY);
+    let mut consistent = |mask: usize| {
+        let dl = solve_set(s, law, mask, f_tr)?;
+        let v = s.violation(mask, &dl, f_tr);
+        if v < best.1 {
+            best = (dl, v);
+        }
+        (v <= tol).then_some(dl)
+    };
+    // The set the trial violates is tried first when it has several surfaces: for a small
+    // viscoplastic step it is the answer, and it often is at a rate-independent corner.
+    if violated.count_ones() > 1
+        && let Some(dl) = consistent(violated)
+    {
+        return (dl, true);
+    }
+    // Then single surfaces, then larger sets; only sets with a violated surface can be active.
+    let largest = if matches!(law, Law::Power { .. }) {
+        1
+    } else {
+        NS as u32
+    };
+    for size in 1..=largest {
+        for mask in 1..(1usize << NS) {
+            if mask.count_ones() != size || mask & violated == 0 || (size > 1 && mask == violated) {
+                continue;
+            }
+            if let Some(dl) = consistent(mask) {
+                return (dl, true);
+            }
         }
     }
-    s.plastic_increment(&best.0)
+    (best.0, false)
+}
+
+/// Start for the power-law corner when the step is long against the relaxation time: the
+/// rate-independent multipliers `dl` give each active overstress `F̂_i = F0 (Δλ_i/γΔt)^{1/N}`, and
+/// the increment e is set so that `F_i(e) = F̂_i` on the (one or two) active surfaces.
+fn stiff_start(
+    s: &Surfaces,
+    dl: &[Real; NS],
+    f_tr: &[Real; NS],
+    (gdt, f0, n): (Real, Real, Real),
+    (m, l): (Real, Real),
+) -> [Real; 2] {
+    let active: Vec<usize> = (0..NS).filter(|&i| dl[i] > 0.0).collect();
+    let target = |i: usize| f_tr[i] - f0 * pow(dl[i] / gdt, 1.0 / n);
+    match active[..] {
+        [i] => {
+            let x = target(i) / s.h[i][i];
+            [x * s.a[i][0], x * s.a[i][1]]
+        }
+        [i, j] => {
+            // b·e = target with b = C_p a, for both surfaces.
+            let bi = [m * s.a[i][0] + l * s.a[i][1], l * s.a[i][0] + m * s.a[i][1]];
+            let bj = [m * s.a[j][0] + l * s.a[j][1], l * s.a[j][0] + m * s.a[j][1]];
+            let det = bi[0] * bj[1] - bi[1] * bj[0];
+            let (ti, tj) = (target(i), target(j));
+            [
+                (ti * bj[1] - tj * bi[1]) / det,
+                (bi[0] * tj - bj[0] * ti) / det,
+            ]
+        }
+        _ => [0.0; 2],
+    }
 }
 
 /// Multipliers of the active set `mask`, or `None` if its system is singular.
 fn solve_set(s: &Surfaces, law: Law, mask: usize, f_tr: &[Real; NS]) -> Option<[Real; NS]> {
-    let idx: Vec<usize> = (0..NS).filter(|i| mask & (1 << i) != 0).collect();
+    let mut members = [0usize; NS];
+    let mut count = 0;
+    for i in (0..NS).filter(|i| mask & (1 << i) != 0) {
+        members[count] = i;
+        count += 1;
+    }
+    let idx = &members[..count];
     let mut dl = [0.0; NS];
     match law {
-        Law::Linear { d, exp } => {
+        Law::Linear { d, decay } => {
             if let [i] = idx[..] {
-                // Exact exponential relaxation of a lone overstress (exp = 0: rate-independent).
-                dl[i] = f_tr[i] * (1.0 - exp[i]) / s.h[i][i];
+                // Exact exponential relaxation of a lone overstress,
+                // Δλ = F_tr (1 − exp(−Δt/τ))/H (decay = 1: rate-independent).
+                dl[i] = f_tr[i] * decay[i] / s.h[i][i];
                 return Some(dl);
             }
             let n = idx.len();
@@ -632,7 +726,8 @@ fn solve_set(s: &Surfaces, law: Law, mask: usize, f_tr: &[Real; NS]) -> Option<[
                 return None;
             };
             let f = power_single(f_tr[i], gdt * s.h[i][i], f0, n);
-            dl[i] = (f_tr[i] - f) / s.h[i][i];
+            // Δλ = γΔt Φ(F_{n+1}) (= (F_tr − F_{n+1})/H at the root, without the cancellation).
+            dl[i] = gdt * pow(f / f0, n);
             Some(dl)
         }
     }
@@ -640,78 +735,81 @@ fn solve_set(s: &Surfaces, law: Law, mask: usize, f_tr: &[Real; NS]) -> Option<[
 
 /// Root of `F + A (F/F0)^N = F_tr` for `F_tr > 0`, `A ≥ 0`, N ≥ 1 (backward Euler of one surface).
 fn power_single(f_tr: Real, a: Real, f0: Real, n: Real) -> Real {
-    if !(f_tr > 0.0) || !(a > 0.0) {
+    if !positive(f_tr) || !positive(a) {
         return f_tr;
     }
     // Both are upper bounds of the root; from above, Newton on this convex increasing residual
     // decreases monotonically to it.
-    let mut f = f_tr.min(f0 * (f_tr / a).powf(1.0 / n));
+    let mut f = f_tr.min(f0 * pow(f_tr / a, 1.0 / n));
     for _ in 0..100 {
         let x = f / f0;
-        let r = f + a * x.powf(n) - f_tr;
-        let dr = 1.0 + a * n * x.powf(n - 1.0) / f0;
+        let r = f + a * pow(x, n) - f_tr;
+        let dr = 1.0 + a * n * pow(x, n - 1.0) / f0;
         let step = r / dr;
         f = (f - step).max(0.0);
-        if step.abs() <= 1e-15 * f_tr {
+        // Relative to F itself: Δλ = γΔt Φ(F) needs F to full precision even when F ≪ F_tr.
+        if step.abs() <= 1e-15 * f {
             break;
         }
     }
     f
 }
 
-/// Backward Euler of the power law with all surfaces, as the minimiser of the strictly convex
-/// `Π(σ) = ½ (σ − σ_tr)·C_p⁻¹(σ − σ_tr) + γΔt F0/(N+1) Σ ⟨F_i/F0⟩^{N+1}` by Newton's method with a
-/// backtracking line search, started from the plastic increment `start`. Returns the principal
-/// plastic strain increment `C_p⁻¹ (σ_tr − σ)`.
-#[allow(clippy::too_many_arguments)]
+/// Backward Euler of the power law with all surfaces at once. The principal plastic increment e
+/// minimises the strictly convex
+/// `Π(e) = ½ e·C_p e + γΔt F0/(N+1) Σ ⟨F_i(e)/F0⟩^{N+1}`, `F_i(e) = F_i,tr − a_i·C_p e`
+/// (stationarity: `e = γΔt Σ Φ(F_i/F0) a_i`), found by Newton's method with a backtracking line
+/// search from the start of lowest Π. Working in e rather than in σ keeps a small increment to full relative
+/// precision, and no flow-rule evaluation amplifies the round-off of a tiny F at a huge γΔt.
 fn power_corner(
     s: &Surfaces,
-    gdt: Real,
-    f0: Real,
-    n: Real,
-    sig_tr: [Real; 2],
-    start: [Real; 2],
-    m: Real,
-    l: Real,
+    (gdt, f0, n): (Real, Real, Real),
+    f_tr: &[Real; NS],
+    starts: &[[Real; 2]],
+    (m, l): (Real, Real),
 ) -> [Real; 2] {
-    let det_c = m * m - l * l;
-    // C_p⁻¹ v.
-    let cinv = |v: [Real; 2]| [(m * v[0] - l * v[1]) / det_c, (m * v[1] - l * v[0]) / det_c];
-    let pot = |sig: [Real; 2]| {
-        let dv = [sig[0] - sig_tr[0], sig[1] - sig_tr[1]];
-        let e = cinv(dv);
-        let f = s.values(sig);
-        0.5 * (dv[0] * e[0] + dv[1] * e[1])
-            + f.iter()
-                .map(|&fi| gdt * f0 / (n + 1.0) * (fi.max(0.0) / f0).powf(n + 1.0))
+    let cp = |v: [Real; 2]| [m * v[0] + l * v[1], l * v[0] + m * v[1]];
+    let b: [[Real; 2]; NS] = std::array::from_fn(|i| cp(s.a[i]));
+    let overstress = |e: [Real; 2]| -> [Real; NS] {
+        std::array::from_fn(|i| f_tr[i] - (b[i][0] * e[0] + b[i][1] * e[1]))
+    };
+    let pot = |e: [Real; 2]| {
+        let ce = cp(e);
+        0.5 * (e[0] * ce[0] + e[1] * ce[1])
+            + overstress(e)
+                .iter()
+                .map(|&fi| gdt * f0 / (n + 1.0) * pow(fi.max(0.0) / f0, n + 1.0))
                 .sum::<Real>()
     };
-    // Gradient of Π (a strain) and its Hessian.
-    let grad = |sig: [Real; 2]| {
-        let mut g = cinv([sig[0] - sig_tr[0], sig[1] - sig_tr[1]]);
-        let mut hs = [[m / det_c, -l / det_c], [-l / det_c, m / det_c]];
-        for (a, fi) in s.a.iter().zip(s.values(sig)) {
+    // Gradient of Π (a stress) and its Hessian.
+    let grad = |e: [Real; 2]| {
+        let mut g = cp(e);
+        let mut hs = [[m, l], [l, m]];
+        for (bi, fi) in b.iter().zip(overstress(e)) {
             if fi > 0.0 {
                 let x = fi / f0;
-                let phi = gdt * x.powf(n);
-                let dphi = gdt * n * x.powf(n - 1.0) / f0;
-                g[0] += phi * a[0];
-                g[1] += phi * a[1];
-                hs[0][0] += dphi * a[0] * a[0];
-                hs[0][1] += dphi * a[0] * a[1];
-                hs[1][0] += dphi * a[1] * a[0];
-                hs[1][1] += dphi * a[1] * a[1];
+                let phi = gdt * pow(x, n);
+                let dphi = gdt * n * pow(x, n - 1.0) / f0;
+                g[0] -= phi * bi[0];
+                g[1] -= phi * bi[1];
+                hs[0][0] += dphi * bi[0] * bi[0];
+                hs[0][1] += dphi * bi[0] * bi[1];
+                hs[1][0] += dphi * bi[1] * bi[0];
+                hs[1][1] += dphi * bi[1] * bi[1];
             }
         }
         (g, hs)
     };
-    let mut sig = [
-        sig_tr[0] - (m * start[0] + l * start[1]),
-        sig_tr[1] - (l * start[0] + m * start[1]),
-    ];
-    let size = sig_tr[0].abs() + sig_tr[1].abs() + f0;
-    let (mut g, mut hs) = grad(sig);
-    for _ in 0..100 {
+    let mut e = [0.0; 2];
+    let mut lowest = Real::INFINITY;
+    for &start in starts {
+        let p = pot(start);
+        if p.is_finite() && p < lowest {
+            (e, lowest) = (start, p);
+        }
+    }
+    let (mut g, mut hs) = grad(e);
+    for _ in 0..60 {
         let det = hs[0][0] * hs[1][1] - hs[0][1] * hs[1][0];
         let dx = [
             -(hs[1][1] * g[0] - hs[0][1] * g[1]) / det,
@@ -720,9 +818,9 @@ fn power_corner(
         if !(dx[0].is_finite() && dx[1].is_finite()) {
             break;
         }
-        let full = [sig[0] + dx[0], sig[1] + dx[1]];
-        if dx[0].abs() + dx[1].abs() <= 1e-15 * size {
-            sig = full;
+        let full = [e[0] + dx[0], e[1] + dx[1]];
+        if dx[0].abs() + dx[1].abs() <= 1e-14 * (full[0].abs() + full[1].abs()) {
+            e = full;
             break;
         }
         // The full step is taken if it lowers Π or the gradient (near the minimum, Π's decrease
@@ -730,21 +828,21 @@ fn power_corner(
         // backtrack on Π (Armijo).
         let (g_full, h_full) = grad(full);
         let slope = g[0] * dx[0] + g[1] * dx[1];
-        let p0 = pot(sig);
+        let p0 = pot(e);
         if pot(full) <= p0 + 1e-4 * slope || g_full[0].hypot(g_full[1]) < g[0].hypot(g[1]) {
-            (sig, g, hs) = (full, g_full, h_full);
+            (e, g, hs) = (full, g_full, h_full);
             continue;
         }
         let mut t = 0.5;
-        let mut next = [sig[0] + t * dx[0], sig[1] + t * dx[1]];
+        let mut next = [e[0] + t * dx[0], e[1] + t * dx[1]];
         while pot(next) > p0 + 1e-4 * t * slope && t > 1e-12 {
             t *= 0.5;
-            next = [sig[0] + t * dx[0], sig[1] + t * dx[1]];
+            next = [e[0] + t * dx[0], e[1] + t * dx[1]];
         }
-        sig = next;
-        (g, hs) = grad(sig);
+        e = next;
+        (g, hs) = grad(e);
     }
-    cinv([sig_tr[0] - sig[0], sig_tr[1] - sig[1]])
+    e
 }
 
 #[cfg(test)]
