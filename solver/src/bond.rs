@@ -164,6 +164,27 @@ impl Bonds {
         self.ks[k] = self.penalty * self.shear_ratio / h * 0.5 * len;
     }
 
+    /// Stored energy of the intact bonds at the current placement, J/m (no forces are touched).
+    pub fn energy(&self, el: &Elements) -> Real {
+        let mut energy = 0.0;
+        for k in 0..self.len() {
+            if self.state[k] != BondState::Intact {
+                continue;
+            }
+            let (a, b) = (self.a[k] as usize, self.b[k] as usize);
+            let e = self.edge[k];
+            let gm = (el.c[b] + el.f[b] * self.arm_b[k]) - (el.c[a] + el.f[a] * self.arm_a[k]);
+            let d = (el.f[b] - el.f[a]) * e;
+            let t = el.f[a] * e;
+            let s = t / t.norm();
+            let split = |x: &Vec2| (x.x * s.y - x.y * s.x, x.dot(&s));
+            let ((gn, gs), (dn, ds)) = (split(&gm), split(&d));
+            energy +=
+                self.kn[k] * (gn * gn + dn * dn / 12.0) + self.ks[k] * (gs * gs + ds * ds / 12.0);
+        }
+        energy
+    }
+
     /// The edge of bond `k` as a shared edge (reference end points, a's CCW order).
     pub fn shared_edge(&self, k: usize) -> SharedEdge {
         let [p0, p1] = self.ends[k];
@@ -315,6 +336,42 @@ impl Bonds {
             el.gforce[b] -= outer(&f, &rb) + spread;
         }
         energy
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{Mat2, mat2, vec2};
+
+    /// `energy` equals the energy the force loop integrates (1e-12 relative), for a deformed
+    /// irregular mesh with normal and shear penalties that differ.
+    #[test]
+    fn energy_matches_force_loop() {
+        let m = crate::mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 3);
+        let mut el = Elements::from_mesh(&m, 917.0, 1.0);
+        let params = BondParams {
+            penalty_factor: 50.0,
+            shear_ratio: 0.7,
+        };
+        let bonds = Bonds::from_edges(&m.shared_edges(), &el, &params, 3.5e9);
+        for i in 0..el.len() {
+            let x = el.ref_centroid[i];
+            let b = mat2(1.0 + 1e-4 * x.y, 2e-5 * x.x, -3e-5, 1.0 - 5e-5 * x.x);
+            el.set_affine(
+                i,
+                &vec2(1e-5 * x.x * x.y, 0.0),
+                &b,
+                &Vec2::zeros(),
+                &Mat2::zeros(),
+            );
+        }
+        let e1 = bonds.energy(&el);
+        let e2 = bonds.accumulate_forces::<true>(&mut el);
+        assert!(
+            (e1 - e2).abs() <= 1e-12 * e2.abs() && e2 > 0.0,
+            "{e1} vs {e2}"
+        );
     }
 }
 

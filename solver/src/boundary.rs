@@ -144,6 +144,24 @@ impl Boundary {
         (energy, reactions)
     }
 
+    /// Stored energy of the ground bonds at the current placement, J/m.
+    pub fn ground_energy(&self, el: &Elements) -> Real {
+        let mut energy = 0.0;
+        for gb in &self.ground {
+            let i = gb.element as usize;
+            for q in 0..2 {
+                let d = gb.points[q] - (el.c[i] + el.f[i] * gb.arms[q]);
+                energy += 0.5
+                    * gb.k
+                    * match gb.support {
+                        Support::Fixed => d.norm_squared(),
+                        Support::Roller { normal } => d.dot(&normal).powi(2),
+                    };
+            }
+        }
+        energy
+    }
+
     /// Adds the dead loads to the elements.
     pub fn accumulate_loads(&self, el: &mut Elements, scale: Real) {
         for l in &self.loads {

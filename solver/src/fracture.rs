@@ -291,9 +291,7 @@ impl System {
 
     /// Stored energy of the intact bonds and supports, J/m.
     fn bond_energy(&self) -> Real {
-        let mut el = self.elements.clone();
-        let e = self.bonds.accumulate_forces::<true>(&mut el);
-        e + self.boundary.ground_forces(&mut el).0
+        self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements)
     }
 
     /// Splits element `i` through its centroid along the better of two current-frame directions.
