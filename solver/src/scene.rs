@@ -44,13 +44,13 @@ pub fn check(
 }
 
 use crate::bond::BondParams;
-use crate::fracture::{FailureParams, Strengths};
-use crate::material::Plastic;
-use crate::strength::StrengthSpec;
 use crate::contact::ContactParams;
+use crate::fracture::{FailureParams, Strengths};
 use crate::integrator::IntegratorParams;
 use crate::material::Elastic;
+use crate::material::Plastic;
 use crate::mesh::QuadtreeSpec;
+use crate::strength::StrengthSpec;
 use serde::{Deserialize, Serialize};
 
 /// The layer of ice on its rigid base (the half `x ≥ 0` is modelled).
@@ -287,7 +287,10 @@ impl Scene {
         self.material.validate().map_err(|e| e.within("material"))?;
         self.plastic.validate().map_err(|e| e.within("plastic"))?;
         self.failure.validate().map_err(|e| e.within("failure"))?;
-        self.strength.curve.validate().map_err(|e| e.within("strength.curve"))?;
+        self.strength
+            .curve
+            .validate()
+            .map_err(|e| e.within("strength.curve"))?;
         check(
             "bond.penalty_factor",
             self.bond.penalty_factor,

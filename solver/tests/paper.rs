@@ -28,12 +28,29 @@ fn paper_scene_fragments_to_a_stop() {
         out.counters.steps,
         out.counters.wall_seconds
     );
-    assert!(matches!(out.status, Status::Collapsed | Status::Degenerate), "{:?}", out.status);
+    assert!(
+        matches!(out.status, Status::Collapsed | Status::Degenerate),
+        "{:?}",
+        out.status
+    );
     assert!(last.time < scene.run.end_time);
     for r in &out.history {
-        let values = [r.time, r.pressure, r.kinetic, r.elastic, r.external_work, r.friction, r.balance_error];
+        let values = [
+            r.time,
+            r.pressure,
+            r.kinetic,
+            r.elastic,
+            r.external_work,
+            r.friction,
+            r.balance_error,
+        ];
         assert!(values.iter().all(|v| v.is_finite()), "non-finite row {r:?}");
-        assert!(r.balance_error < 0.01, "balance error {} at t = {}", r.balance_error, r.time);
+        assert!(
+            r.balance_error < 0.01,
+            "balance error {} at t = {}",
+            r.balance_error,
+            r.time
+        );
     }
     assert!(last.bonds_broken > 0 && last.fragments > 1);
     assert!(out.peak.pressure > 0.0);

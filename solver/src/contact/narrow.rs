@@ -288,7 +288,14 @@ impl Contacts {
     }
 
     /// Half-edges of `a` pressing on faces of `b`.
-    fn detect(&self, el: &Elements, a: u32, b: u32, scratch: &mut Vec<Vec2>, out: &mut Vec<Candidate>) {
+    fn detect(
+        &self,
+        el: &Elements,
+        a: u32,
+        b: u32,
+        scratch: &mut Vec<Vec2>,
+        out: &mut Vec<Candidate>,
+    ) {
         let (ai, bi) = (a as usize, b as usize);
         let pb = current_polygon_into(el, bi, scratch);
         let reach = 0.5 * el.size[ai].min(el.size[bi]);
