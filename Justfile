@@ -4,6 +4,10 @@
 study NAME *ARGS:
     cargo study {{NAME}} {{ARGS}}
 
+# Regenerate the committed reports of every built-in study (cached cases are reused)
+reports:
+    for s in smoke size-effect mesh-convergence fluidity size-strength speed-accuracy stability domain; do cargo study $s --quiet || exit 1; done
+
 # The test command of the README (what CI runs)
 test:
     cargo test --workspace

@@ -1,8 +1,5 @@
 //! The built-in studies, embedded in the binary so that they run with no files around. Their
 //! definitions are the TOML files in `studies/defs/`.
-//!
-//! `fluidity` and `size-strength` follow once the scene has viscoplastic and size–strength
-//! sections to put axes on.
 
 use crate::study::{StudyDef, StudyError};
 
@@ -28,6 +25,14 @@ pub const BUILTIN: &[Builtin] = &[
     Builtin {
         name: "mesh-convergence",
         text: include_str!("../defs/mesh-convergence.toml"),
+    },
+    Builtin {
+        name: "fluidity",
+        text: include_str!("../defs/fluidity.toml"),
+    },
+    Builtin {
+        name: "size-strength",
+        text: include_str!("../defs/size-strength.toml"),
     },
     Builtin {
         name: "speed-accuracy",

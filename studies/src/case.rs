@@ -117,31 +117,35 @@ impl Summary {
     }
 }
 
-/// The history as CSV (one header line, full precision).
+/// The history as CSV (one header line, full precision). The columns are the fields of
+/// [`HistoryRow`] in declaration order, read through serde, so fields the solver adds appear
+/// without a change here.
 pub fn history_csv(rows: &[HistoryRow]) -> String {
-    let mut s = String::from(
-        "time,penetration,force,pressure,contact_length,bonds_broken,splits,fragments,kinetic,elastic,contact,external_work,damping,friction,balance_error\n",
-    );
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.time,
-            r.penetration,
-            r.force,
-            r.pressure,
-            r.contact_length,
-            r.bonds_broken,
-            r.splits,
-            r.fragments,
-            r.kinetic,
-            r.elastic,
-            r.contact,
-            r.external_work,
-            r.damping,
-            r.friction,
-            r.balance_error
-        );
+    let tables: Vec<toml::Table> = rows
+        .iter()
+        .filter_map(|r| toml::Table::try_from(r).ok())
+        .collect();
+    let Some(first) = tables.first() else {
+        return String::from("time\n");
+    };
+    let keys: Vec<&String> = first.keys().collect();
+    let mut s = keys
+        .iter()
+        .map(|k| k.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    s.push('\n');
+    for t in &tables {
+        let line: Vec<String> = keys
+            .iter()
+            .map(|k| match t.get(k.as_str()) {
+                Some(toml::Value::Float(f)) => format!("{f}"),
+                Some(toml::Value::Integer(i)) => i.to_string(),
+                Some(v) => v.to_string(),
+                None => String::new(),
+            })
+            .collect();
+        let _ = writeln!(s, "{}", line.join(","));
     }
     s
 }
@@ -169,9 +173,12 @@ struct Recorder<'a, P: FnMut(f64)> {
 
 impl<P: FnMut(f64)> Recorder<'_, P> {
     fn write_frame(&mut self, frame: &Frame) -> Result<()> {
+        self.write_frame_as(frame, &format!("frame_{:08.5}", frame.time))
+    }
+
+    fn write_frame_as(&mut self, frame: &Frame, stem: &str) -> Result<()> {
         std::fs::create_dir_all(self.frames_dir)
             .with_context(|| format!("creating {}", self.frames_dir.display()))?;
-        let stem = format!("frame_{:08.5}", frame.time);
         // Zoom on the indentation zone: a few indenter widths around the punch.
         let b = self.half_width;
         let top = frame
@@ -228,6 +235,9 @@ pub struct CaseOptions {
     pub meta: Option<CaseMeta>,
     /// Also write each frame as `frames/frame_T.json` (the [`Frame`] itself, for report figures).
     pub frame_json: bool,
+    /// Also take a frame of the state where the run stopped (`frames/frame_final.*`), unless it
+    /// diverged: the end of a collapse or a degenerate stop is the interesting picture.
+    pub final_frame: bool,
 }
 
 /// Runs `scene` and writes its results into `out`. `progress` receives the fraction done.
@@ -257,6 +267,10 @@ pub fn run_case_with(
         frame_json: options.frame_json,
     };
     let outcome = sim.run(&mut rec);
+    if options.final_frame && outcome.status != Status::Diverged {
+        let frame = sim.frame();
+        rec.write_frame_as(&frame, "frame_final")?;
+    }
     if let Some(e) = rec.error {
         return Err(e);
     }

@@ -19,5 +19,4 @@ pub mod reference;
 pub mod report;
 pub mod results;
 pub mod runner;
-pub mod smoke;
 pub mod study;

@@ -268,6 +268,7 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
         ("peak_at_end", "still rising", Fmt::Flag),
         ("steps", "steps", Fmt::Int),
         ("elements", "elements", Fmt::Int),
+        ("elements_end", "at end", Fmt::Int),
         ("dt_s", "dt (s)", Fmt::Sci(3)),
         ("bonds_broken", "bonds broken", Fmt::Int),
         ("fragments", "fragments", Fmt::Int),
@@ -282,9 +283,9 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
     if rising > 0 {
         let _ = writeln!(
             md,
-            "\nIn {rising} of {} cases the pressure was still rising when the run ended, so \
-             their \"peak\" is the pressure at the end time, not a failure load. (The solver is \
-             elastic until plasticity and fragmentation of the ice land in the scene.)",
+            "\nIn {rising} of {} cases the pressure was still rising when the run ended (\"still \
+             rising\": the peak lies in the last output interval), so their \"peak\" is the \
+             pressure at the end time, not a failure load.",
             df.height()
         );
     }
@@ -337,7 +338,8 @@ type Section = (String, Option<(String, String)>);
 
 fn pressure_time(study: &StudyDef, df: &DataFrame, histories: &DataFrame) -> Result<Section> {
     let md = "## Pressure against time\n\nAverage contact pressure `p = F / (B/2)` of each case \
-              (the paper's Fig. 9).\n\n"
+              (the paper's Fig. 9), as the mean over each output interval where the solver \
+              records it (the peak is taken on that mean).\n\n"
         .to_string();
     if histories.height() == 0 {
         return Ok((md + "No histories.\n\n", None));
@@ -688,38 +690,28 @@ fn stability(study: &StudyDef, df: &DataFrame, x: &str, y: &str) -> Result<Secti
 
 fn trend(study: &StudyDef, df: &DataFrame, x: &str, series: Option<&str>) -> Result<Section> {
     let series_col = series.map_or(lit("all"), |s| col(s).cast(DataType::String));
-    // The reference is the largest setting of both axes (the biggest domain, say).
-    let mut by = vec![x.to_string()];
-    by.extend(series.map(str::to_string));
-    let biggest = df
+    // Mean peak per (x, series) cell, then each series' change from its value at the largest x
+    // (a join of the cells with the last cell of each series).
+    let cells = df
         .clone()
         .lazy()
         .filter(col("p_peak_mpa").is_not_null())
-        .sort(
-            by,
-            SortMultipleOptions::default().with_order_descending(true),
-        )
-        .collect()?;
-    let ref_p = f64s(&biggest, "p_peak_mpa")?
-        .first()
-        .copied()
-        .unwrap_or(f64::NAN);
-    let ref_id = strings(&biggest, "id")?
-        .first()
-        .cloned()
-        .unwrap_or_default();
-    let t = df
-        .clone()
-        .lazy()
-        .with_columns([
-            series_col.alias("series"),
-            ((col("p_peak_mpa") - lit(ref_p)) / lit(ref_p.abs()) * lit(100.0)).alias("change_pct"),
-        ])
+        .with_column(series_col.alias("series"))
         .group_by([col(x), col("series")])
-        .agg([
-            col("p_peak_mpa").mean().alias("p"),
-            col("change_pct").mean().alias("change_pct"),
-        ])
+        .agg([col("p_peak_mpa").mean().alias("p")])
+        .sort([x], SortMultipleOptions::default());
+    let at_largest = cells
+        .clone()
+        .group_by([col("series")])
+        .agg([col("p").last().alias("p_ref")]);
+    let t = cells
+        .join(
+            at_largest,
+            [col("series")],
+            [col("series")],
+            JoinArgs::new(JoinType::Left),
+        )
+        .with_column(((col("p") - col("p_ref")) / col("p_ref") * lit(100.0)).alias("change_pct"))
         .sort([x], SortMultipleOptions::default())
         .collect()?;
     let xs = sorted_values(df, x)?;
@@ -742,19 +734,25 @@ fn trend(study: &StudyDef, df: &DataFrame, x: &str, series: Option<&str>) -> Res
             .map_or(k.to_string(), |(_, s)| s)
     };
     let mut md = format!(
-        "## Peak pressure against `{x}`\n\nPeak pressure (MPa) and its change from the \
-         reference case `{ref_id}` (the largest values, {ref_p:.3} MPa), by `{x}` (rows){}.\n\n",
-        series.map_or(String::new(), |s| format!(" and `{s}` (columns)"))
+        "## Peak pressure against `{x}`\n\nPeak pressure (MPa) by `{x}` (rows){}, and in \
+         brackets its change from the largest `{x}`{}.\n\n",
+        series.map_or(String::new(), |s| format!(" and `{s}` (columns)")),
+        if series.is_some() {
+            " in the same column"
+        } else {
+            ""
+        }
     );
     let sname = series.map_or("all".to_string(), name);
+    let header = |s: &String| match series {
+        Some(_) => format!("{sname} = {s}"),
+        None => "peak p (MPa)".to_string(),
+    };
     let _ = writeln!(
         md,
         "| {} | {} |\n|---:|{}",
         name(x),
-        ss.iter()
-            .map(|s| format!("{sname} = {s}"))
-            .collect::<Vec<_>>()
-            .join(" | "),
+        ss.iter().map(header).collect::<Vec<_>>().join(" | "),
         "---:|".repeat(ss.len())
     );
     for xv in &xs {
@@ -782,10 +780,13 @@ fn trend(study: &StudyDef, df: &DataFrame, x: &str, series: Option<&str>) -> Res
                 .filter(|&k| ts[k] == *s && tp[k].is_finite())
                 .map(|k| (txf[k], tp[k]))
                 .collect();
-            (format!("{sname} = {s}"), pts)
+            (header(s), pts)
         })
         .collect();
-    let log_x = txf.iter().all(|v| *v > 0.0);
+    // A log axis only over a decade or more: plotters labels a log axis at 1-9 × 10^k from its
+    // first power of ten, so 0.6..1.0 would get a single label.
+    let log_x = txf.iter().all(|v| *v > 0.0)
+        && plots::finite_range(txf.iter().copied()).is_some_and(|(lo, hi)| hi >= 10.0 * lo);
     let svg = plots::trend::render(
         &lines,
         x,
@@ -815,14 +816,15 @@ fn fragments(study: &StudyDef, run: &StudyRun, df: &DataFrame) -> Result<Section
         ));
     }
     let md = String::from(
-        "## Fragmentation frames\n\nThe last frame of each case near the indenter (0 ≤ x ≤ 5b, \
+        "## Fragmentation frames\n\nEach case where it stopped, near the indenter (0 ≤ x ≤ 5b, \
          the top 4b of the layer): fragments coloured (the intact body grey), and the von Mises \
          stress.\n\n",
     );
     if frames.is_empty() {
         return Ok((md + "No frames were taken (run with `--frames`).\n\n", None));
     }
-    let svg = plots::fragments::render(&frames, &format!("{}: last frames", study.name))?;
+    let svg =
+        plots::fragments::render(&frames, &format!("{}: where each case stopped", study.name))?;
     Ok((md, Some(("frames.svg".into(), svg))))
 }
 

@@ -42,6 +42,9 @@ pub struct RunOptions {
     pub frames: bool,
     /// Progress display.
     pub progress: Progress,
+    /// Take a frame where each case stopped (`frames/frame_final.*`; default: true when the
+    /// study's report has a `frames` figure, see [`RunOptions::for_study`]).
+    pub final_frame: bool,
 }
 
 impl Default for RunOptions {
@@ -51,6 +54,19 @@ impl Default for RunOptions {
             force: false,
             frames: false,
             progress: Progress::Quiet,
+            final_frame: false,
+        }
+    }
+}
+
+impl RunOptions {
+    /// Options for `study`: a final frame when its report draws frames or `frames` is asked.
+    pub fn for_study(study: &StudyDef, jobs: usize, frames: bool) -> Self {
+        Self {
+            jobs,
+            frames,
+            final_frame: frames || study.report.figures.contains(&crate::study::Figure::Frames),
+            ..Self::default()
         }
     }
 }
@@ -82,14 +98,12 @@ impl CaseResult {
         }
     }
 
-    /// The method failed: the case diverged, degenerated (an inverted or collapsed element, which
-    /// is how an unstable step often shows first) or could not run.
+    /// The case diverged or could not run. A degenerate case is not a failure: an element at the
+    /// minimum split size is how the paper's runs end (an inverted element is reported the same
+    /// way, so read the reason).
     pub fn failed(&self) -> bool {
         match &self.summary {
-            Some(s) => matches!(
-                s.status,
-                solver::Status::Diverged | solver::Status::Degenerate
-            ),
+            Some(s) => s.status == solver::Status::Diverged,
             None => true,
         }
     }
@@ -130,14 +144,25 @@ fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
 }
 
 /// The cached summary of a case, if it is complete for this hash.
-pub fn cached_summary(dir: &Path, spec: &CaseSpec, frames: bool) -> Option<Summary> {
+pub fn cached_summary(
+    dir: &Path,
+    spec: &CaseSpec,
+    frames: bool,
+    final_frame: bool,
+) -> Option<Summary> {
     let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
     let summary: Summary = serde_json::from_str(&text).ok()?;
     if summary.case.as_ref()?.hash != spec.hash || !dir.join("history.csv").is_file() {
         return None;
     }
+    // The requested frames, and the final frame unless the case diverged.
     let wanted = scene_to_run(spec, frames).run.frames.len();
-    if wanted > 0 && frame_files(dir, "json").len() < wanted {
+    let json = frame_files(dir, "json");
+    let has_final = json
+        .iter()
+        .any(|p| p.file_stem().is_some_and(|s| s == "frame_final"));
+    let final_missing = final_frame && summary.status != solver::Status::Diverged && !has_final;
+    if json.len() < wanted || final_missing {
         return None;
     }
     Some(summary)
@@ -192,7 +217,7 @@ pub fn run_study(
     for (k, spec) in cases.iter().enumerate() {
         let dir = case_dir(out, spec);
         match (!options.force)
-            .then(|| cached_summary(&dir, spec, options.frames))
+            .then(|| cached_summary(&dir, spec, options.frames, options.final_frame))
             .flatten()
         {
             Some(summary) => {
@@ -273,6 +298,7 @@ fn run_one(
             hash: spec.hash.clone(),
         }),
         frame_json: true,
+        final_frame: options.final_frame,
     };
     let bar = display.started(spec);
     // A stale summary must not survive a partial rerun (it is rewritten last on success).
@@ -341,7 +367,7 @@ impl Display {
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),
                 );
                 total.set_prefix(format!("{}{note}", study.name));
-                total.tick();
+                total.enable_steady_tick(std::time::Duration::from_millis(250));
                 Self {
                     mode,
                     multi: Some(multi),

@@ -208,8 +208,8 @@ fn user_study_writes_cases_and_report_and_reruns_from_cache() {
     assert!(stdout.contains("(0 computed, 2 cached)"), "{stdout}");
 }
 
-/// A study with a case above the critical time step exits 1 (some cases failed: the blow-up
-/// shows as divergence or as an inverted element), but still writes its report.
+/// A study with a case above the critical time step (1.5 times) exits 1 (some cases failed),
+/// but still writes its report.
 #[test]
 fn diverged_case_gives_exit_code_1() {
     let dir = tempdir("diverged");
@@ -217,13 +217,13 @@ fn diverged_case_gives_exit_code_1() {
         .replace("end_time = 0.003", "end_time = 0.01")
         .replace(
             "indenter.width = [1.0, 0.6]",
-            "numerics.safety_factor = [0.8, 2.5]",
+            "numerics.safety_factor = [0.8, 1.5]",
         );
     let path = scene_file(&dir, "unstable.toml", &text);
     let out = dir.join("out");
     let (code, stdout, err) = indent(&["study", &path, "--out", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(code, 1, "{stdout}{err}");
-    assert!(err.contains("1 of 2 cases diverged, degenerated"), "{err}");
+    assert!(err.contains("1 of 2 cases diverged"), "{err}");
     assert!(out.join("report/summary.md").is_file());
 }
 
@@ -232,7 +232,7 @@ fn diverged_case_gives_exit_code_1() {
 fn killed_study_resumes() {
     let dir = tempdir("killed");
     let text = USER_STUDY
-        .replace("end_time = 0.003", "end_time = 0.15")
+        .replace("end_time = 0.003", "end_time = 0.04")
         .replace("[1.0, 0.6]", "[1.0, 0.9, 0.8]");
     let path = scene_file(&dir, "long.toml", &text);
     let out = dir.join("out");

@@ -12,10 +12,7 @@ fn summary(study: &StudyDef, tag: &str) -> String {
     let out = std::env::temp_dir().join(format!("indent-snap-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let cases = study.expand().unwrap();
-    let options = RunOptions {
-        jobs: 2,
-        ..RunOptions::default()
-    };
+    let options = RunOptions::for_study(study, 2, false);
     let run = run_study(study, &cases, &out, &options).unwrap();
     let df = studies::results::table(study, &run.results).unwrap();
     let histories = studies::results::histories(&run.results).unwrap();

@@ -111,8 +111,8 @@ fn results_table_is_identical_with_one_and_two_jobs() {
     assert_eq!(one.lines().count(), 5, "{one}");
 }
 
-/// A case that blows up (a time step 2.5 times the critical one) is a row with status `diverged`
-/// or `degenerate` (an element inverts first); the other cases finish, and the results and report are still written.
+/// A case that blows up (a time step 1.5 times the critical one) is a row with status
+/// `diverged`; the other cases finish, and the results and report are still written.
 #[test]
 fn diverged_case_is_a_row_not_an_abort() {
     let out = tempdir("diverge");
@@ -123,17 +123,13 @@ fn diverged_case_is_a_row_not_an_abort() {
         mesh.density = 3
         run = { end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0 }
         [axes]
-        numerics.safety_factor = [0.8, 2.5]
+        numerics.safety_factor = [0.8, 1.5]
         "#,
     );
     let cases = study.expand().unwrap();
     let run = run_study(&study, &cases, &out, &options(2)).unwrap();
     let statuses: Vec<String> = run.results.iter().map(|r| r.status()).collect();
-    assert_eq!(statuses[0], "finished");
-    assert!(
-        statuses[1] == "diverged" || statuses[1] == "degenerate",
-        "{statuses:?}"
-    );
+    assert_eq!(statuses, ["finished", "diverged"]);
     assert_eq!(run.failed(), 1);
     let df = studies::results::table(&study, &run.results).unwrap();
     assert_eq!(df.height(), 2);

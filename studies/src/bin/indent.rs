@@ -28,8 +28,9 @@ enum Command {
     /// figures) goes to reports/<name>/ for a built-in study run as defined, and to
     /// OUT/report/ for a study file or a built-in changed with --set.
     ///
-    /// Exit code: 0 all cases ran, 1 some cases diverged, degenerated or could not run (unless
-    /// the study expects it, as `stability` does), 2 bad input.
+    /// Exit code: 0 all cases ran, 1 some cases diverged or could not run (unless the study
+    /// expects it, as `stability` does), 2 bad input. A degenerate case (an element at the
+    /// minimum split size, as the paper's runs end) is a result, not a failure.
     ///
     /// Examples:
     ///   indent study size-effect
@@ -259,10 +260,9 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         studies::runner::Progress::Lines
     };
     let options = studies::runner::RunOptions {
-        jobs,
         force: a.force,
-        frames: a.frames,
         progress,
+        ..studies::runner::RunOptions::for_study(&def, jobs, a.frames)
     };
     let run = studies::runner::run_study(&def, &cases, &out, &options)
         .with_context(|| format!("running study `{}`", def.name))?;
@@ -306,7 +306,7 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
             ""
         };
         eprintln!(
-            "{failed} of {} cases diverged, degenerated or could not run{note}",
+            "{failed} of {} cases diverged or could not run{note}",
             run.results.len()
         );
         if !def.failures_expected {

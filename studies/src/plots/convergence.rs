@@ -1,7 +1,7 @@
 //! Mesh convergence: the quantity against the fine element size h, and its difference from the
 //! extrapolated value on log–log axes with the observed order.
 
-use super::{LABEL, SIZE, TITLE, err, log_range, rgb, tick, zero_range};
+use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb, tick, zero_range};
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -43,11 +43,13 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                 .map_err(err)?;
             chart
                 .configure_mesh()
+                .light_line_style(super::light_grid())
                 .x_desc("fine element size h (m)")
                 .y_desc("peak pressure (MPa)")
                 .label_style(LABEL)
                 .axis_desc_style(LABEL)
-                .x_label_formatter(&|v| tick(*v))
+                .x_labels(LOG_LABELS)
+                .x_label_formatter(&|v| log_tick(*v))
                 .y_label_formatter(&|v| tick(*v))
                 .draw()
                 .map_err(err)?;
@@ -71,12 +73,15 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                 .map_err(err)?;
             chart
                 .configure_mesh()
+                .light_line_style(super::light_grid())
                 .x_desc("fine element size h (m)")
                 .y_desc("|p − p_extrapolated| (MPa)")
                 .label_style(LABEL)
                 .axis_desc_style(LABEL)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
+                .x_labels(LOG_LABELS)
+                .y_labels(LOG_LABELS)
+                .x_label_formatter(&|v| log_tick(*v))
+                .y_label_formatter(&|v| log_tick(*v))
                 .draw()
                 .map_err(err)?;
             chart

@@ -1,5 +1,6 @@
 //! Fragmentation frames: the element map of each case's last frame near the indenter, coloured by
-//! fragment (top row) and by von Mises stress (bottom row), with the indenter outline.
+//! fragment (top row) and by von Mises stress (bottom row), with the indenter. Polygons are
+//! filled without outlines to keep the SVG small (the colours separate fragments).
 
 use super::{TITLE, err, rgb};
 use crate::frames::{Colouring, element_colours, von_mises};
@@ -52,6 +53,7 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
                     .map_err(err)?;
                 chart
                     .configure_mesh()
+                    .light_line_style(super::light_grid())
                     .disable_mesh()
                     .x_labels(4)
                     .y_labels(4)
@@ -80,15 +82,6 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
                                 )
                             }),
                     )
-                    .map_err(err)?;
-                chart
-                    .draw_series(frame.polygons.iter().filter(|p| inside(p)).map(|poly| {
-                        let mut pts: Vec<(f64, f64)> = poly.iter().map(clip).collect();
-                        if let Some(&first) = pts.first() {
-                            pts.push(first);
-                        }
-                        PathElement::new(pts, BLACK.mix(0.25).stroke_width(1))
-                    }))
                     .map_err(err)?;
                 if !frame.indenter.is_empty() {
                     chart

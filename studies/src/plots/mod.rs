@@ -42,12 +42,25 @@ pub fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)>
         })
 }
 
-/// A log-axis range around positive values, padded by `pad` (a factor) on each side.
+/// A log-axis range around positive values: from the power of ten at or below the smallest
+/// (plotters labels a log axis from its first power of ten, so a range starting at 1.9 would
+/// have no labels below 10) to the largest times `pad`.
 pub fn log_range(values: impl IntoIterator<Item = f64>, pad: f64) -> (f64, f64) {
     match finite_range(values.into_iter().filter(|v| *v > 0.0)) {
-        Some((lo, hi)) => (lo / pad, hi * pad),
+        Some((lo, hi)) => {
+            // Just below the power of ten: plotters finds its first key point with
+            // ceil(ln(start)/ln(10)), and ln(0.1)/ln(10) rounds to -0.9999999999999998.
+            let lo = 10f64.powf(lo.log10().floor()) * (1.0 - 1e-9);
+            (lo, (hi * pad).max(lo * 2.0))
+        }
         None => (0.1, 10.0),
     }
+}
+
+/// Style of the light grid lines: none. A log axis draws up to a hundred per decade, and the
+/// labelled lines already make a grid.
+pub fn light_grid() -> ShapeStyle {
+    TRANSPARENT.stroke_width(0)
 }
 
 /// A linear range from 0 (or the minimum if negative) to the maximum plus 5%.
@@ -75,6 +88,29 @@ pub fn tick(v: f64) -> String {
         s.to_string()
     }
 }
+
+/// Labels of a log axis: only mantissas 1, 2, 3 and 5 (the grid keeps every line), so labels at
+/// the crowded end of a decade do not overlap.
+pub fn log_tick(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let m = v / 10f64.powf(v.log10().floor());
+    // Scientific labels (`2e5`) are wide: powers of ten only there.
+    let keep: &[f64] = if (1e-3..1e5).contains(&v) {
+        &[1.0, 2.0, 3.0, 5.0, 10.0]
+    } else {
+        &[1.0, 10.0]
+    };
+    if keep.iter().any(|k| (m - k).abs() < 1e-6 * k) {
+        tick(v)
+    } else {
+        String::new()
+    }
+}
+
+/// Label count hint for a log axis: enough for plotters to put a line at every 1..9 × 10^k.
+pub const LOG_LABELS: usize = 30;
 
 /// Turns a plotters error into an anyhow error.
 pub fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {

@@ -1,7 +1,7 @@
 //! Peak pressure against contact area on log–log axes, with the paper's three points and the
 //! field curves (ISO 19906 local, Sanderson/Masterson).
 
-use super::{LABEL, SIZE, TITLE, err, log_range, rgb, tick};
+use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb};
 use crate::reference::{PAPER, iso19906, masterson};
 use crate::results::f64s;
 use anyhow::Result;
@@ -47,12 +47,15 @@ pub fn render(table: &DataFrame, model_label: &str, title: &str) -> Result<Strin
             .map_err(err)?;
         chart
             .configure_mesh()
+            .light_line_style(super::light_grid())
             .x_desc("contact area A = B × 1 m (m²)")
             .y_desc("peak average pressure p (MPa)")
             .label_style(LABEL)
             .axis_desc_style(LABEL)
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
+            .x_labels(LOG_LABELS)
+            .y_labels(LOG_LABELS)
+            .x_label_formatter(&|v| log_tick(*v))
+            .y_label_formatter(&|v| log_tick(*v))
             .draw()
             .map_err(err)?;
         let curve = |f: fn(f64) -> f64| {

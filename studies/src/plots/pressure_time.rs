@@ -7,16 +7,27 @@ use plotters::prelude::*;
 use polars::prelude::*;
 
 /// Draws the average contact pressure against time for each case of `histories` (the long table
-/// of [`crate::results::histories`]: `id`, `time`, `pressure` in Pa), in the order of `cases`
+/// of [`crate::results::histories`]: `id`, `time`, `pressure` or `pressure_mean` in Pa), in the
+/// order of `cases`
 /// (`(id, legend label)`).
 pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) -> Result<String> {
+    // The pressure averaged over each output interval where the solver records it (the peak is
+    // taken on it), else the sampled pressure.
+    let (column, desc) = if histories.column("pressure_mean").is_ok() {
+        (
+            "pressure_mean",
+            "contact pressure, mean over each output interval (MPa)",
+        )
+    } else {
+        ("pressure", "average contact pressure p (MPa)")
+    };
     let mut curves = Vec::new();
     for (id, label) in cases {
         let one = histories
             .clone()
             .lazy()
             .filter(col("id").eq(lit(id.as_str())))
-            .select([col("time"), col("pressure")])
+            .select([col("time"), col(column).alias("pressure")])
             .collect()?;
         let t = f64s(&one, "time")?;
         let p = f64s(&one, "pressure")?;
@@ -43,8 +54,9 @@ pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) ->
             .map_err(err)?;
         chart
             .configure_mesh()
+            .light_line_style(super::light_grid())
             .x_desc("time since first contact t (s)")
-            .y_desc("average contact pressure p (MPa)")
+            .y_desc(desc)
             .label_style(LABEL)
             .axis_desc_style(LABEL)
             .x_label_formatter(&|v| tick(*v))

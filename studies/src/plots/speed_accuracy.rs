@@ -1,7 +1,7 @@
 //! Speed against accuracy: the error of each case against its cost (wall time, element-steps),
 //! with the Pareto front marked.
 
-use super::{LABEL, SIZE, TITLE, err, log_range, rgb, series_colour, tick};
+use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb, series_colour};
 use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -67,12 +67,15 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
                 .map_err(err)?;
             chart
                 .configure_mesh()
+                .light_line_style(super::light_grid())
                 .x_desc(desc)
                 .y_desc("error of the peak pressure (%)")
                 .label_style(LABEL)
                 .axis_desc_style(LABEL)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
+                .x_labels(LOG_LABELS)
+                .y_labels(LOG_LABELS)
+                .x_label_formatter(&|v| log_tick(*v))
+                .y_label_formatter(&|v| log_tick(*v))
                 .draw()
                 .map_err(err)?;
             let oc: Vec<f64> = ok.iter().map(|&i| c[i]).collect();
@@ -108,7 +111,7 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
             }
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(SeriesLabelPosition::LowerLeft)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK.mix(0.4))
                 .label_font(LABEL)

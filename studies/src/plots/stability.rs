@@ -42,6 +42,7 @@ pub fn render(
             .map_err(err)?;
         chart
             .configure_mesh()
+            .light_line_style(super::light_grid())
             .disable_mesh()
             .x_labels(nx)
             .y_labels(ny)

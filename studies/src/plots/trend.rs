@@ -1,7 +1,9 @@
 //! A quantity against one axis, one line per value of another (e.g. the peak pressure against the
 //! layer thickness for each modelled half-width).
 
-use super::{LABEL, SIZE, TITLE, err, log_range, series_colour, tick, zero_range};
+use super::{
+    LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, series_colour, tick, zero_range,
+};
 use anyhow::Result;
 use plotters::prelude::*;
 
@@ -13,7 +15,18 @@ pub fn render(
     log_x: bool,
     title: &str,
 ) -> Result<String> {
+    // From a 1-2-5 value below the smallest x, not a power of ten: 7.5..60 should not start at 1.
     let (x0, x1) = log_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.0)), 1.2);
+    let xmin = series
+        .iter()
+        .flat_map(|s| s.1.iter().map(|p| p.0))
+        .filter(|v| *v > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let x0 = [5.0, 2.0, 1.0]
+        .iter()
+        .map(|m| m * x0)
+        .find(|v| *v <= xmin)
+        .unwrap_or(x0);
     let (y0, y1) = zero_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.1)));
     let mut svg = String::new();
     {
@@ -32,11 +45,13 @@ pub fn render(
                 let mut chart = $chart;
                 chart
                     .configure_mesh()
+                    .light_line_style(super::light_grid())
                     .x_desc(x_desc)
                     .y_desc(y_desc)
                     .label_style(LABEL)
                     .axis_desc_style(LABEL)
-                    .x_label_formatter(&|v| tick(*v))
+                    .x_labels(if log_x { LOG_LABELS } else { 10 })
+                    .x_label_formatter(&|v| if log_x { log_tick(*v) } else { tick(*v) })
                     .y_label_formatter(&|v| tick(*v))
                     .draw()
                     .map_err(err)?;
