@@ -14,8 +14,11 @@ fn main() {
     scene.mesh.density = arg(2, 10.0);
     scene.run.end_time = arg(3, 0.05);
     scene.run.output_interval = scene.run.end_time / 30.0;
-    if std::env::args().nth(4).as_deref() == Some("elastic") {
-        scene = scene.elastic();
+    match std::env::args().nth(4).as_deref() {
+        Some("elastic") => scene = scene.elastic(),
+        Some("local") => scene.numerics.damping = solver::Damping::Local { alpha: 0.5 },
+        Some("viscous") => scene.numerics.damping = solver::Damping::MassProportional { alpha: 200.0 },
+        _ => {}
     }
     let mut sim = match Simulation::new(&scene) {
         Ok(s) => s,
