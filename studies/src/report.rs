@@ -186,10 +186,21 @@ pub fn render(
 fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> Result<()> {
     let _ = writeln!(md, "# Study `{}`\n", study.name);
     let _ = writeln!(md, "{}\n", study.description);
-    let base = match &study.preset {
-        Some(p) => format!("preset `{p}` with the study's `[scene]` keys"),
-        None => "the default scene with the study's `[scene]` keys".into(),
+    let mut base = match &study.preset {
+        Some(p) => format!("preset `{p}`"),
+        None => "the default scene (the paper's parameters)".into(),
     };
+    if !study.scene_keys.is_empty() {
+        base.push_str(" with ");
+        base.push_str(
+            &study
+                .scene_keys
+                .iter()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
     let _ = writeln!(md, "| | |\n|---|---|");
     let _ = writeln!(md, "| base scene | {base} |");
     if !study.overrides.is_empty() {

@@ -251,6 +251,8 @@ pub struct StudyDef {
     pub preset: Option<String>,
     /// The base scene (preset + inline changes + overrides).
     pub base: Scene,
+    /// The study's inline `[scene]` keys, as `key = value` lines.
+    pub scene_keys: Vec<String>,
     base_table: Table,
     /// Dimensions of the grid, slowest first: a single axis, or the axes of one zip group.
     pub dims: Vec<Vec<Axis>>,
@@ -314,6 +316,7 @@ impl StudyDef {
         })?;
         let mut leaves = Vec::new();
         flatten_leaves(&raw.scene, "", &mut leaves);
+        let scene_keys = leaves.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         for (key, value) in leaves {
             set_checked(&mut base_table, &key, value, &format!("scene.{key}"), &file)?;
         }
@@ -368,6 +371,7 @@ impl StudyDef {
             origin: file,
             preset: raw.preset,
             base,
+            scene_keys,
             base_table,
             dims,
             failures_expected: raw.failures_expected,
@@ -694,20 +698,6 @@ fn set_path(table: &mut Table, key: &str, value: Value) -> Result<(), String> {
     Ok(())
 }
 
-/// True if every segment of the path exists in the table.
-fn path_exists(table: &Table, key: &str) -> bool {
-    let mut t = table;
-    let segs: Vec<&str> = key.split('.').collect();
-    for (i, seg) in segs.iter().enumerate() {
-        match t.get(*seg) {
-            None => return false,
-            Some(Value::Table(inner)) => t = inner,
-            Some(_) => return i + 1 == segs.len(),
-        }
-    }
-    true
-}
-
 fn to_scene(table: &Table) -> Result<Scene, toml::de::Error> {
     table.clone().try_into()
 }
@@ -722,7 +712,6 @@ fn set_checked(
     shown: &str,
     file: &str,
 ) -> Result<(), StudyError> {
-    let existed = path_exists(table, key);
     let shown_value = value.to_string();
     set_path(table, key, value).map_err(|what| StudyError::UnknownKey {
         key: shown.to_string(),
@@ -731,8 +720,8 @@ fn set_checked(
     })?;
     match to_scene(table) {
         Ok(_) => Ok(()),
-        Err(e) if !existed || e.message().starts_with("unknown field") => {
-            // A field that the serialised scene did not have and that serde does not accept.
+        Err(e) if e.message().starts_with("unknown field") => {
+            // serde's deny_unknown_fields: a path segment that is not a field there.
             let msg = e.message().trim_end();
             let hint = msg
                 .find("expected")

@@ -195,6 +195,16 @@ fn type_errors_name_key_and_expected_type() {
     assert!(e.contains("`scene.run.end_time` = true"), "{e}");
     let e = err("description = 3\n");
     assert!(e.contains("line 1") && e.contains("string"), "{e}");
+    let e = err("[axes]\nrun.end_penetration = [\"deep\"]\n");
+    assert!(
+        e.contains("`run.end_penetration` = \"deep\"") && e.contains("expected f64"),
+        "an optional field absent from the serialised scene is still typed: {e}"
+    );
+    let cases = parse("[axes]\nrun.end_penetration = [0.01, 0.02]\n")
+        .unwrap()
+        .expand()
+        .unwrap();
+    assert_eq!(cases[1].scene.run.end_penetration, Some(0.02));
     let e = err("[axes]\nindenter.width = 1.0\n");
     assert!(e.contains("must be an array"), "{e}");
     let e = err("[report]\nfigures = [{ kind = \"stability\", x = \"a.b\", y = \"c\" }]\n");
