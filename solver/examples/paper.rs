@@ -17,7 +17,9 @@ fn main() {
     match std::env::args().nth(4).as_deref() {
         Some("elastic") => scene = scene.elastic(),
         Some("local") => scene.numerics.damping = solver::Damping::Local { alpha: 0.5 },
-        Some("viscous") => scene.numerics.damping = solver::Damping::MassProportional { alpha: 200.0 },
+        Some("viscous") => {
+            scene.numerics.damping = solver::Damping::MassProportional { alpha: 200.0 }
+        }
         _ => {}
     }
     let mut sim = match Simulation::new(&scene) {

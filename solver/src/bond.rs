@@ -339,6 +339,14 @@ impl Bonds {
     }
 }
 
+/// Index k of the edge `from → to` in a polygon (edge k runs from vertex k to k + 1).
+pub fn edge_index_of(poly: &[Vec2], from: Vec2, to: Vec2) -> u16 {
+    let m = poly.len();
+    (0..m)
+        .find(|&k| poly[k] == from && poly[(k + 1) % m] == to)
+        .unwrap_or(0) as u16
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -373,12 +381,4 @@ mod tests {
             "{e1} vs {e2}"
         );
     }
-}
-
-/// Index k of the edge `from → to` in a polygon (edge k runs from vertex k to k + 1).
-pub fn edge_index_of(poly: &[Vec2], from: Vec2, to: Vec2) -> u16 {
-    let m = poly.len();
-    (0..m)
-        .find(|&k| poly[k] == from && poly[(k + 1) % m] == to)
-        .unwrap_or(0) as u16
 }
