@@ -285,7 +285,6 @@ impl Bonds {
             let gm = (el.c[b] + fb * rb) - (el.c[a] + fa * ra);
             let d = (fb - fa) * e;
             let (kg, kd) = if ISOTROPIC {
-                let _ = ks;
                 if ENERGY {
                     energy += kn * (gm.norm_squared() + d.norm_squared() / 12.0);
                 }
