@@ -100,6 +100,7 @@ pub struct Strengths {
 
 impl Strengths {
     /// Unconfined compressive strength `S = 2c cos φ/(1 − sin φ)` (paper eq. 3 inverted), Pa.
+    #[inline]
     pub fn ucs(&self) -> Real {
         2.0 * self.cohesion * self.friction.cos() / (1.0 - self.friction.sin())
     }
@@ -107,6 +108,30 @@ impl Strengths {
     /// Passive coefficient `tan²(π/4 + φ/2) = (1 + sin φ)/(1 − sin φ)`.
     pub fn passive(&self) -> Real {
         (1.0 + self.friction.sin()) / (1.0 - self.friction.sin())
+    }
+}
+
+/// The centroid-failure limits of [`Strengths`], with the trigonometry done once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SplitLimits {
+    /// T, Pa.
+    pub tension: Real,
+    /// S = 2c cos φ/(1 − sin φ), Pa.
+    pub ucs: Real,
+    /// tan²(π/4 + φ/2).
+    pub passive: Real,
+    /// φ, radians.
+    pub friction: Real,
+}
+
+impl From<Strengths> for SplitLimits {
+    fn from(s: Strengths) -> Self {
+        Self {
+            tension: s.tension,
+            ucs: s.ucs(),
+            passive: s.passive(),
+            friction: s.friction,
+        }
     }
 }
 
@@ -151,30 +176,35 @@ pub struct FractureCounts {
 /// Centroid-failure check of one element from its corotated stress (tension positive) and
 /// strength factor. Returns the mode and the split line direction in the corotated frame.
 #[inline]
-pub fn split_check(sigma: &Mat2, factor: Real, st: &Strengths) -> Option<(SplitMode, Vec2, Vec2)> {
+pub fn split_check(
+    sigma: &Mat2,
+    factor: Real,
+    st: &SplitLimits,
+) -> Option<(SplitMode, Vec2, Vec2)> {
     let m = 0.5 * (sigma.m11 + sigma.m22);
     let d = 0.5 * (sigma.m11 - sigma.m22);
     let r = (d * d + sigma.m12 * sigma.m12).sqrt();
     let (sa, sb) = (m + r, m - r); // tension positive, sa ≥ sb
-    let theta = 0.5 * sigma.m12.atan2(d); // direction of sa
-    let dir_a = Vec2::new(theta.cos(), theta.sin());
-    let dir_b = perp(&dir_a);
-    if sa > factor * st.tension {
+    // Compression positive: σ1 = −sb (most compressive), σ3 = −sa.
+    let tension = sa > factor * st.tension;
+    let shear = -sb > factor * st.ucs + -sa * st.passive;
+    if !(tension || shear) {
+        return None;
+    }
+    // Directions only for the (rare) failing elements: σa at angle θ, σb perpendicular.
+    let theta = 0.5 * sigma.m12.atan2(d);
+    let dir_b = perp(&Vec2::new(theta.cos(), theta.sin()));
+    if tension {
         return Some((SplitMode::Tension, dir_b, dir_b));
     }
-    // Compression positive: σ1 = −sb (most compressive), σ3 = −sa.
-    let (s1, s3) = (-sb, -sa);
-    if s1 > factor * st.ucs() + s3 * st.passive() {
-        let beta = std::f64::consts::FRAC_PI_4 - 0.5 * st.friction;
-        let rot = |a: Real| {
-            Vec2::new(
-                dir_b.x * a.cos() - dir_b.y * a.sin(),
-                dir_b.x * a.sin() + dir_b.y * a.cos(),
-            )
-        };
-        return Some((SplitMode::Shear, rot(beta), rot(-beta)));
-    }
-    None
+    let beta = std::f64::consts::FRAC_PI_4 - 0.5 * st.friction;
+    let rot = |a: Real| {
+        Vec2::new(
+            dir_b.x * a.cos() - dir_b.y * a.sin(),
+            dir_b.x * a.sin() + dir_b.y * a.cos(),
+        )
+    };
+    Some((SplitMode::Shear, rot(beta), rot(-beta)))
 }
 
 impl System {

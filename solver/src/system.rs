@@ -296,7 +296,10 @@ impl System {
         }
 
         let t2 = std::time::Instant::now();
-        let strengths = self.failure.as_ref().map(|f| f.strengths);
+        let strengths = self
+            .failure
+            .as_ref()
+            .map(|f| crate::fracture::SplitLimits::from(f.strengths));
         let plasticity = self.plasticity;
         let material = self.material;
         let mut plastic_dissipation = 0.0;
