@@ -105,6 +105,60 @@ struct Candidate {
     arm_a: Vec2,
 }
 
+/// Current geometry of every element for one contact evaluation: vertices, faces (unit tangent,
+/// outward unit normal, length) and bounding box. Built once per step, so a polygon that takes
+/// part in several pairs is placed once, not once per pair and direction.
+#[derive(Clone, Debug, Default)]
+struct Shapes {
+    start: Vec<u32>,
+    points: Vec<Vec2>,
+    faces: Vec<(Vec2, Vec2, Real)>,
+    boxes: Vec<(Vec2, Vec2)>,
+}
+
+impl Shapes {
+    fn build(&mut self, el: &Elements) {
+        self.start.clear();
+        self.points.clear();
+        self.faces.clear();
+        self.boxes.clear();
+        for i in 0..el.len() {
+            self.start.push(self.points.len() as u32);
+            let first = self.points.len();
+            self.points
+                .extend(el.ref_polygon(i).iter().map(|x| el.place(i, x)));
+            let p = &self.points[first..];
+            self.faces.extend(faces_of(p));
+            self.boxes.push(bounds(p));
+        }
+        self.start.push(self.points.len() as u32);
+    }
+
+    fn polygon(&self, i: usize) -> &[Vec2] {
+        &self.points[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    fn faces(&self, i: usize) -> &[(Vec2, Vec2, Real)] {
+        &self.faces[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
+/// Faces of a CCW polygon: (unit tangent, outward unit normal, length).
+fn faces_of(p: &[Vec2]) -> impl Iterator<Item = (Vec2, Vec2, Real)> + '_ {
+    let n = p.len();
+    (0..n).map(move |k| {
+        let e = p[(k + 1) % n] - p[k];
+        let len = e.norm();
+        (e / len, -perp(&e) / len, len)
+    })
+}
+
+/// Bounding box (lower-left, upper-right) of a point set.
+fn bounds(p: &[Vec2]) -> (Vec2, Vec2) {
+    p.iter()
+        .fold((p[0], p[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)))
+}
+
 /// The rigid indenter as a body id in candidates.
 const INDENTER: u32 = u32::MAX;
 
@@ -144,6 +198,7 @@ pub struct Contacts {
     shear: FxMap<(u32, u32, u32), Real>,
     pairs: FxMap<(u32, u32), PairState>,
     applied: Vec<Applied>,
+    shapes: Shapes,
 }
 
 impl Contacts {
@@ -173,6 +228,7 @@ impl Contacts {
             shear: FxMap::default(),
             pairs: FxMap::default(),
             applied: Vec::new(),
+            shapes: Shapes::default(),
         };
         c.rebuild_neighbours(elements, bonds);
         c
@@ -247,13 +303,17 @@ impl Contacts {
             self.broad = broad;
         }
         self.applied.clear();
-        // Detect: every vertex of either element of a candidate pair inside the other.
+        if !self.broad.pairs.is_empty() || !self.broad.near_indenter.is_empty() {
+            let mut shapes = std::mem::take(&mut self.shapes);
+            shapes.build(el);
+            self.shapes = shapes;
+        }
+        // Detect: every half-edge of either element of a candidate pair against the other.
         let mut found: Vec<Candidate> = Vec::new();
-        let mut scratch = Vec::with_capacity(16);
         for idx in 0..self.broad.pairs.len() {
             let (i, j) = self.broad.pairs[idx];
-            self.detect(el, i, j, &mut scratch, &mut found);
-            self.detect(el, j, i, &mut scratch, &mut found);
+            self.detect(el, i, j, &mut found);
+            self.detect(el, j, i, &mut found);
         }
         // A vertex over the junction of two faces of different elements touches both, each with the
         // part of its tributary length that lies over it, so the split is continuous.
@@ -288,18 +348,18 @@ impl Contacts {
     }
 
     /// Half-edges of `a` pressing on faces of `b`.
-    fn detect(
-        &self,
-        el: &Elements,
-        a: u32,
-        b: u32,
-        scratch: &mut Vec<Vec2>,
-        out: &mut Vec<Candidate>,
-    ) {
+    fn detect(&self, el: &Elements, a: u32, b: u32, out: &mut Vec<Candidate>) {
         let (ai, bi) = (a as usize, b as usize);
-        let pb = current_polygon_into(el, bi, scratch);
+        let sh = &self.shapes;
         let reach = 0.5 * el.size[ai].min(el.size[bi]);
-        half_edge_contacts(el, a, self.free[ai], b, pb, self.free[bi], reach, out);
+        let face = Body {
+            points: sh.polygon(bi),
+            faces: sh.faces(bi),
+            bounds: sh.boxes[bi],
+            free: self.free[bi],
+        };
+        let (pa, box_a) = (sh.polygon(ai), sh.boxes[ai]);
+        half_edge_contacts(el, a, pa, box_a, self.free[ai], b, &face, reach, out);
     }
 
     /// Applies the force of one element–element contact; returns its stored energy.
@@ -357,19 +417,29 @@ impl Contacts {
             return (0, 0.0);
         };
         let outline = ind.outline();
+        let indenter_faces: Vec<_> = faces_of(&outline).collect();
+        // Faces: bottom, side, top; the left side is the symmetry line.
+        let indenter = Body {
+            points: &outline,
+            faces: &indenter_faces,
+            bounds: bounds(&outline),
+            free: 0b0111,
+        };
         let mut found = Vec::new();
         let candidates = std::mem::take(&mut self.broad.near_indenter);
         for &e in &candidates {
             let i = e as usize;
             let reach = 0.5 * el.size[i];
             // Faces: bottom, side, top; the left side is the symmetry line.
+            let (pa, box_a) = (self.shapes.polygon(i), self.shapes.boxes[i]);
             half_edge_contacts(
                 el,
                 e,
+                pa,
+                box_a,
                 self.free[i],
                 INDENTER,
-                &outline,
-                0b0111,
+                &indenter,
                 reach,
                 &mut found,
             );
@@ -410,58 +480,47 @@ impl Contacts {
     }
 }
 
-/// Half-edges of element `a` (free mask `free_a`) pressing on the faces of the convex polygon
-/// `pb` (current placement, CCW; free mask `free_b`) of body `b`, penetrating at most `reach`.
+/// The faces a half-edge may press on: a convex polygon (current placement, CCW), its faces
+/// (unit tangent, outward unit normal, length), box and free-face mask.
+struct Body<'a> {
+    points: &'a [Vec2],
+    faces: &'a [(Vec2, Vec2, Real)],
+    bounds: (Vec2, Vec2),
+    free: u64,
+}
+
+/// Half-edges of element `a` (current polygon `pa` with box `box_a`, free mask `free_a`)
+/// pressing on the free faces of body `b`, penetrating at most `reach`.
 #[allow(clippy::too_many_arguments)]
 fn half_edge_contacts(
     el: &Elements,
     a: u32,
+    pa: &[Vec2],
+    box_a: (Vec2, Vec2),
     free_a: u64,
     b: u32,
-    pb: &[Vec2],
-    free_b: u64,
+    body: &Body,
     reach: Real,
     out: &mut Vec<Candidate>,
 ) {
     let ai = a as usize;
     let (xa, pr) = (el.ref_centroid[ai], el.ref_polygon(ai));
     let na = pr.len();
-    let nb = pb.len();
+    let (pb, faces, free_b) = (body.points, body.faces, body.free);
     // Quick rejection: A's current box against B's, grown by the reach.
-    let (mut lo, mut hi) = (pb[0], pb[0]);
-    for p in pb {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    let (lo, hi) = (lo.add_scalar(-reach), hi.add_scalar(reach));
-    let outside = pr.iter().all(|r| {
-        let p = el.place(ai, r);
-        p.x < lo.x
-    }) || pr.iter().all(|r| el.place(ai, r).x > hi.x)
-        || pr.iter().all(|r| el.place(ai, r).y < lo.y)
-        || pr.iter().all(|r| el.place(ai, r).y > hi.y);
-    if outside {
+    let (lo, hi) = (
+        body.bounds.0.add_scalar(-reach),
+        body.bounds.1.add_scalar(reach),
+    );
+    if box_a.1.x < lo.x || box_a.0.x > hi.x || box_a.1.y < lo.y || box_a.0.y > hi.y {
         return;
-    }
-    let mut faces_buf = [(Vec2::zeros(), Vec2::zeros(), 0.0); 16];
-    let mut faces_vec = Vec::new();
-    let faces: &mut [(Vec2, Vec2, Real)] = if nb <= 16 {
-        &mut faces_buf[..nb]
-    } else {
-        faces_vec.resize(nb, (Vec2::zeros(), Vec2::zeros(), 0.0));
-        &mut faces_vec
-    };
-    for (k, f) in faces.iter_mut().enumerate() {
-        let e = pb[(k + 1) % nb] - pb[k];
-        let len = e.norm();
-        *f = (e / len, -perp(&e) / len, len);
     }
     for e in 0..na {
         if free_a & (1 << e) == 0 {
             continue;
         }
         let (r0, r1) = (pr[e], pr[(e + 1) % na]);
-        let (p0, p1) = (el.place(ai, &r0), el.place(ai, &r1));
+        let (p0, p1) = (pa[e], pa[(e + 1) % na]);
         let ne = Vec2::new(p1.y - p0.y, p0.x - p1.x); // outward normal × length
         let (pm, rm) = (0.5 * (p0 + p1), 0.5 * (r0 + r1));
         for (half, (pv, rv)) in [(p0, r0), (p1, r1)].into_iter().enumerate() {
@@ -520,11 +579,4 @@ fn half_edge_contacts(
             }
         }
     }
-}
-
-/// The current polygon of element `i`, written into the reused buffer `buf`.
-fn current_polygon_into<'a>(el: &Elements, i: usize, buf: &'a mut Vec<Vec2>) -> &'a [Vec2] {
-    buf.clear();
-    buf.extend(el.ref_polygon(i).iter().map(|x| el.place(i, x)));
-    buf
 }
