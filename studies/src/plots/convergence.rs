@@ -1,7 +1,9 @@
 //! Mesh convergence: the quantity against the fine element size h, and its difference from the
 //! extrapolated value on log–log axes with the observed order.
 
-use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb, tick, zero_range};
+use super::{
+    LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb, tick, zero_range,
+};
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -111,14 +113,7 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                     .label(format!("observed order {p:.2}"))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .label_font(LABEL)
-                .draw()
-                .map_err(err)?;
+            legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         }
         root.present().map_err(err)?;
     }

@@ -21,6 +21,25 @@ pub const TITLE: (&str, u32) = ("sans-serif", 20);
 /// Font of axis descriptions and labels.
 pub const LABEL: (&str, u32) = ("sans-serif", 15);
 
+/// Draws the series legend of `chart` at `position`, in the style every figure shares.
+pub fn legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> anyhow::Result<()>
+where
+    DB: DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .label_font(LABEL)
+        .draw()
+        .map_err(err)
+}
+
 /// An sRGB `0xRRGGBB` as a plotters colour.
 pub fn rgb(c: u32) -> RGBColor {
     RGBColor((c >> 16) as u8, (c >> 8) as u8, c as u8)

@@ -1,7 +1,7 @@
 //! Peak pressure against contact area on log–log axes, with the paper's three points and the
 //! field curves (ISO 19906 local, Sanderson/Masterson).
 
-use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb};
+use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb};
 use crate::reference::{PAPER, iso19906, masterson};
 use crate::results::f64s;
 use anyhow::Result;
@@ -95,14 +95,7 @@ pub fn render(table: &DataFrame, model_label: &str, title: &str) -> Result<Strin
             .map_err(err)?
             .label(model_label)
             .legend(move |(x, y)| TriangleMarker::new((x + 12, y), 7, blue.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font(LABEL)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(err)?;
     }
     Ok(svg)

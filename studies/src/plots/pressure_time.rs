@@ -1,6 +1,6 @@
 //! Pressure–time curves, one line per case (the paper's Fig. 9).
 
-use super::{LABEL, SIZE, TITLE, err, series_colour, tick, zero_range};
+use super::{LABEL, SIZE, TITLE, err, legend, series_colour, tick, zero_range};
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -73,14 +73,7 @@ pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) ->
                     PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font(LABEL)
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         root.present().map_err(err)?;
     }
     Ok(svg)

@@ -1,7 +1,7 @@
 //! Speed against accuracy: the error of each case against its cost (wall time, element-steps),
 //! with the Pareto front marked.
 
-use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, rgb, series_colour};
+use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb, series_colour};
 use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -109,14 +109,7 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
                     .label(format!("density {g}"))
                     .legend(move |(x, y)| Circle::new((x + 12, y), 5, colour.filled()));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .label_font(LABEL)
-                .draw()
-                .map_err(err)?;
+            legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
         }
         root.present().map_err(err)?;
     }

@@ -2,7 +2,8 @@
 //! layer thickness for each modelled half-width).
 
 use super::{
-    LABEL, LOG_LABELS, SIZE, TITLE, err, log_range, log_tick, series_colour, tick, zero_range,
+    LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, series_colour, tick,
+    zero_range,
 };
 use anyhow::Result;
 use plotters::prelude::*;
@@ -68,14 +69,7 @@ pub fn render(
                         .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                         .map_err(err)?;
                 }
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::LowerRight)
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK.mix(0.4))
-                    .label_font(LABEL)
-                    .draw()
-                    .map_err(err)?;
+                legend(&mut chart, SeriesLabelPosition::LowerRight)?;
             }};
         }
         if log_x {
