@@ -32,42 +32,23 @@ pub enum Fmt {
     Flag,
 }
 
+/// A numeric column formatted by `f`, with `–` for nulls and NaN.
+fn numbers(df: &DataFrame, name: &str, f: impl Fn(f64) -> String) -> Result<Vec<String>> {
+    Ok(f64s(df, name)?
+        .into_iter()
+        .map(|v| if v.is_finite() { f(v) } else { "–".into() })
+        .collect())
+}
+
 /// Renders `columns` (`(column, header, format)`) of `df` as a Markdown table. Nulls and NaN
 /// are `–`.
 pub fn markdown_table(df: &DataFrame, columns: &[(&str, &str, Fmt)]) -> Result<String> {
     let mut cells: Vec<Vec<String>> = Vec::new();
     for &(name, _, fmt) in columns {
         let col = match fmt {
-            Fmt::Fixed(d) => f64s(df, name)?
-                .into_iter()
-                .map(|v| {
-                    if v.is_finite() {
-                        format!("{v:.d$}")
-                    } else {
-                        "–".into()
-                    }
-                })
-                .collect(),
-            Fmt::Sci(d) => f64s(df, name)?
-                .into_iter()
-                .map(|v| {
-                    if v.is_finite() {
-                        format!("{v:.d$e}")
-                    } else {
-                        "–".into()
-                    }
-                })
-                .collect(),
-            Fmt::Int => f64s(df, name)?
-                .into_iter()
-                .map(|v| {
-                    if v.is_finite() {
-                        format!("{v:.0}")
-                    } else {
-                        "–".into()
-                    }
-                })
-                .collect(),
+            Fmt::Fixed(d) => numbers(df, name, |v| format!("{v:.d$}"))?,
+            Fmt::Sci(d) => numbers(df, name, |v| format!("{v:.d$e}"))?,
+            Fmt::Int => numbers(df, name, |v| format!("{v:.0}"))?,
             Fmt::Text => strings(df, name)?
                 .into_iter()
                 .map(|s| {
