@@ -86,6 +86,9 @@ pub struct Bonds {
     pub cohesion_limit: Vec<Real>,
     /// Friction coefficient μ = tan φ of the failure criterion `|t_s| > c + μ σ_n`.
     pub friction: Real,
+    /// Whether tension lowers the shear strength (`c + μ σ_n` with σ_n signed, the paper's eq. 1)
+    /// rather than leaving it at `c` (`c + μ max(σ_n, 0)`).
+    pub friction_in_tension: bool,
     /// Normal penalty p_b, Pa.
     pub penalty: Real,
     /// Shear penalty over normal penalty.
@@ -319,8 +322,13 @@ impl Bonds {
                 for g in [gm + half_spread, gm - half_spread] {
                     let tn = kfn * (g.x * s.y - g.y * s.x);
                     let ts = kfs * g.dot(&s);
+                    let compression = if self.friction_in_tension {
+                        -tn
+                    } else {
+                        (-tn).max(0.0)
+                    };
                     if tn > self.tension_limit[k]
-                        || ts.abs() > self.cohesion_limit[k] + self.friction * (-tn).max(0.0)
+                        || ts.abs() > self.cohesion_limit[k] + self.friction * compression
                     {
                         breaks.push(k as u32);
                         break;

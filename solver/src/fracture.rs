@@ -48,6 +48,25 @@ pub struct FailureParams {
     /// Stop (status degenerate) when an element meets a split criterion but cannot split without
     /// breaking the guards — the paper's near-zero-area stop (default: true).
     pub stop_at_minimum: bool,
+    /// The mesh-line (bond) criterion: the paper's eq. 1 alone, or with a tension cut-off at T.
+    pub mesh_line: MeshLine,
+}
+
+/// Which criterion breaks a bond (failure along a mesh line).
+///
+/// The paper states `τ > c + μσ` (its eq. 1) for mesh lines and the tension cut-off `σ3 = T`
+/// (eq. 4) for elements; its heading speaks of "Mohr–Coulomb/tension cut-off" criteria without
+/// saying whether the cut-off also applies to mesh lines. Both readings are offered.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshLine {
+    /// `|t_s| > c + μ max(σ_n, 0)` or `t_n > T`: Mohr–Coulomb in compression, friction-free
+    /// cohesion in tension, and a tension cut-off at the tensile strength T.
+    #[default]
+    CutOff,
+    /// `|t_s| > c + μ σ_n` with σ_n signed (compression positive): eq. 1 alone. The shear
+    /// strength falls under tension, and a bond opens in pure tension at the apex `c/μ`.
+    MohrCoulomb,
 }
 
 impl Default for FailureParams {
@@ -59,6 +78,7 @@ impl Default for FailureParams {
             min_size_fraction: 0.2,
             min_angle_deg: 10.0,
             stop_at_minimum: true,
+            mesh_line: MeshLine::CutOff,
         }
     }
 }
@@ -223,6 +243,7 @@ impl System {
             .fold(Real::INFINITY, Real::min);
         let min_area = (params.min_size_fraction * h_min).powi(2);
         self.bonds.friction = strengths.friction.tan();
+        self.bonds.friction_in_tension = params.mesh_line == MeshLine::MohrCoulomb;
         self.failure = Some(Failure {
             params,
             strengths,
@@ -255,7 +276,11 @@ impl System {
             self.elements.strength[i] = f.strength.curve.factor(*l);
         }
         let (t, c) = if f.params.bonds {
-            (f.strengths.tension, f.strengths.cohesion)
+            let c = f.strengths.cohesion;
+            match f.params.mesh_line {
+                MeshLine::CutOff => (f.strengths.tension, c),
+                MeshLine::MohrCoulomb => (c / f.strengths.friction.tan(), c),
+            }
         } else {
             (Real::INFINITY, Real::INFINITY)
         };

@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::boundary::PointLoad;
-use solver::fracture::{FailureParams, SplitMode, Strengths};
+use solver::fracture::{FailureParams, MeshLine, SplitMode, Strengths};
 use solver::geometry;
 use solver::math::{Mat2, Real, Vec2, mat2, vec2};
 use solver::mesh;
@@ -174,7 +174,7 @@ fn split_conserves_mass_momentum_and_topology() {
 /// equal and opposite loads at the mid-points of the bond line on both elements, so no load makes
 /// a moment about the bond. Loads are ramped slowly under damping (quasi-static). Returns the
 /// applied (normal, shear) traction at the step the bond broke.
-fn break_specimen(normal: Real, shear_ramp: bool) -> (Real, Real) {
+fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real, Real) {
     let m = mesh::structured_quads(Vec2::zeros(), 1.0, 0.4, 1, 2);
     let integ = IntegratorParams {
         damping: Damping::MassProportional { alpha: 2000.0 },
@@ -189,6 +189,7 @@ fn break_specimen(normal: Real, shear_ramp: bool) -> (Real, Real) {
     );
     let params = FailureParams {
         splits: false,
+        mesh_line,
         ..FailureParams::default()
     };
     sys.enable_failure(params, ICE, no_size_effect());
@@ -209,10 +210,10 @@ fn break_specimen(normal: Real, shear_ramp: bool) -> (Real, Real) {
     }
     let dt = sys.time_step();
     let ramp = 0.02; // s to reach the target
-    let target = if shear_ramp {
-        10.0e6
-    } else {
-        2.0 * ICE.tension
+    let target = match (shear_ramp, mesh_line) {
+        (true, _) => 10.0e6,
+        (false, MeshLine::CutOff) => 2.0 * ICE.tension,
+        (false, MeshLine::MohrCoulomb) => 2.0 * ICE.cohesion / ICE.friction.tan(),
     };
     let settle = (0.3 * ramp / dt) as u64;
     let mut step = 0u64;
@@ -244,7 +245,7 @@ fn break_specimen(normal: Real, shear_ramp: bool) -> (Real, Real) {
 /// Tension: the bond breaks when the applied normal traction reaches T = 0.5 MPa, within 1%.
 #[test]
 fn bond_breaks_in_tension_at_tensile_strength() {
-    let (tn, _) = break_specimen(0.0, false);
+    let (tn, _) = break_specimen(0.0, false, MeshLine::CutOff);
     eprintln!("tension: broke at {:.4} MPa (T = 0.5 MPa)", tn / 1e6);
     assert!((tn / ICE.tension - 1.0).abs() < 0.01, "broke at {tn}");
 }
@@ -254,7 +255,7 @@ fn bond_breaks_in_tension_at_tensile_strength() {
 #[test]
 fn bond_breaks_in_shear_at_coulomb_limit() {
     for sn in [0.0, 1.0e6, 3.0e6] {
-        let (_, ts) = break_specimen(-sn, true);
+        let (_, ts) = break_specimen(-sn, true, MeshLine::CutOff);
         let expected = ICE.cohesion + ICE.friction.tan() * sn;
         eprintln!(
             "shear at σ_n = {:.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
@@ -268,4 +269,32 @@ fn bond_breaks_in_shear_at_coulomb_limit() {
         );
     }
     let _ = Mat2::zeros();
+}
+
+/// The paper's eq. 1 alone on mesh lines (`mesh_line = "mohr-coulomb"`): `|τ| > c + μσ` with σ
+/// signed (compression positive). In pure tension the bond opens at the apex `c/μ = 2.598 MPa`;
+/// in shear the limit is `c + μσ_n` = 2.077 MPa under 1 MPa compression and 0.923 MPa under
+/// 1 MPa tension (tension lowers the shear strength). Each within 1%.
+#[test]
+fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
+    let mc = MeshLine::MohrCoulomb;
+    let mu = ICE.friction.tan();
+    let (tn, _) = break_specimen(0.0, false, mc);
+    let apex = ICE.cohesion / mu;
+    eprintln!("eq. 1, tension: broke at {:.4} MPa (c/μ = {:.4} MPa)", tn / 1e6, apex / 1e6);
+    assert!((tn / apex - 1.0).abs() < 0.01, "broke at {tn}, apex {apex}");
+    for sn in [1.0e6, -1.0e6] {
+        let (_, ts) = break_specimen(-sn, true, mc);
+        let expected = ICE.cohesion + mu * sn;
+        eprintln!(
+            "eq. 1, shear at σ_n = {:+.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
+            sn / 1e6,
+            ts / 1e6,
+            expected / 1e6
+        );
+        assert!(
+            (ts / expected - 1.0).abs() < 0.01,
+            "σ_n = {sn}: broke at {ts}, expected {expected}"
+        );
+    }
 }

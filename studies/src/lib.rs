@@ -11,6 +11,7 @@
 //! `Simulation`, `Observer`).
 
 pub mod builtin;
+pub mod calibration;
 pub mod case;
 pub mod frames;
 pub mod hash;

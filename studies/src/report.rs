@@ -154,6 +154,7 @@ pub fn render(
             Figure::Stability { x, y } => stability(study, df, x, y)?,
             Figure::Trend { x, series } => trend(study, df, x, series.as_deref())?,
             Figure::Frames => fragments(study, run, df)?,
+            Figure::Calibration { x } => crate::calibration::section(study, df, x)?,
         };
         md.push_str(&section);
         if let Some((name, svg)) = figure {

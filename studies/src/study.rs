@@ -184,6 +184,13 @@ pub enum Figure {
     },
     /// Element maps of each case's last frame: fragments and von Mises stress.
     Frames,
+    /// Calibration against the paper's three peaks over one parameter axis: each width's peak
+    /// against the parameter, a log-linear fit per width, the parameter that minimises the
+    /// squared log errors of all three together, and the sensitivity `d ln p / dx`.
+    Calibration {
+        /// The calibrated parameter (an axis of the study).
+        x: String,
+    },
 }
 
 impl Figure {
@@ -197,6 +204,7 @@ impl Figure {
             Figure::Stability { .. } => "stability",
             Figure::Trend { .. } => "trend",
             Figure::Frames => "frames",
+            Figure::Calibration { .. } => "calibration",
         }
     }
 }
@@ -383,10 +391,12 @@ impl StudyDef {
     }
 
     fn check_figures(&self) -> Result<(), StudyError> {
+        let width = String::from("indenter.width");
         for fig in &self.report.figures {
             let named: Vec<&String> = match fig {
                 Figure::Stability { x, y } => vec![x, y],
                 Figure::Trend { x, series } => std::iter::once(x).chain(series).collect(),
+                Figure::Calibration { x } => vec![x, &width],
                 _ => Vec::new(),
             };
             for key in named {
