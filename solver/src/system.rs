@@ -443,27 +443,32 @@ impl System {
             self.check_health()?;
         }
         if let Some(element) = self.apply_fracture(&breaks, &splits) {
-            return Err(Halt::MinimumSize {
-                step: self.steps,
-                element,
-            });
+            let step = self.steps;
+            return Err(self.classify_degenerate(Halt::MinimumSize { step, element }));
         }
         match degenerate {
-            Some((element, det)) => Err(self.classify_degenerate(element, det)),
+            Some((element, det)) => Err(self.classify_degenerate(Halt::Degenerate {
+                step: self.steps,
+                element,
+                det,
+            })),
             None => Ok(()),
         }
     }
 
-    /// An inverted element is the paper's degenerate stop, unless the whole solution is blowing up:
-    /// the energies are evaluated now, and growth beyond the divergence bound reports divergence.
-    fn classify_degenerate(&mut self, element: u32, det: Real) -> Halt {
+    /// An inverted element, or one that must split but is at the minimum size, is the paper's
+    /// degenerate stop (`stop`), unless the whole solution is blowing up: the energies are
+    /// evaluated now, and growth beyond the divergence bound reports divergence. (An unstable step
+    /// inverts or over-stresses elements within a few steps, before the periodic energy check.)
+    fn classify_degenerate(&mut self, stop: Halt) -> Halt {
         let step = self.steps;
         let kinetic: Real = (0..self.elements.len())
             .map(|i| self.elements.kinetic_energy(i))
             .sum();
         let (pe_el, pe_b) = self.compute_forces();
         let mechanical = kinetic + pe_el + pe_b;
-        let input = self.ledger.initial.unwrap_or(0.0).abs() + self.ledger.work.abs();
+        let input = self.ledger.initial.unwrap_or(0.0).abs()
+            + (self.ledger.work + self.ledger.indenter_work).abs();
         if !mechanical.is_finite() {
             Halt::NonFinite { step }
         } else if input > 0.0 && mechanical > self.integrator.divergence_growth * input {
@@ -472,7 +477,7 @@ impl System {
                 ratio: mechanical / input,
             }
         } else {
-            Halt::Degenerate { step, element, det }
+            stop
         }
     }
 

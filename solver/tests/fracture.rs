@@ -281,7 +281,11 @@ fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
     let mu = ICE.friction.tan();
     let (tn, _) = break_specimen(0.0, false, mc);
     let apex = ICE.cohesion / mu;
-    eprintln!("eq. 1, tension: broke at {:.4} MPa (c/μ = {:.4} MPa)", tn / 1e6, apex / 1e6);
+    eprintln!(
+        "eq. 1, tension: broke at {:.4} MPa (c/μ = {:.4} MPa)",
+        tn / 1e6,
+        apex / 1e6
+    );
     assert!((tn / apex - 1.0).abs() < 0.01, "broke at {tn}, apex {apex}");
     for sn in [1.0e6, -1.0e6] {
         let (_, ts) = break_specimen(-sn, true, mc);

@@ -43,6 +43,10 @@ pub const BUILTIN: &[Builtin] = &[
         text: include_str!("../defs/stability.toml"),
     },
     Builtin {
+        name: "stability-contact",
+        text: include_str!("../defs/stability-contact.toml"),
+    },
+    Builtin {
         name: "domain",
         text: include_str!("../defs/domain.toml"),
     },

@@ -659,8 +659,11 @@ fn stability(study: &StudyDef, df: &DataFrame, x: &str, y: &str) -> Result<Secti
             .map_or(k.to_string(), |(_, s)| s)
     };
     let mut md = format!(
-        "## Stability map\n\nStatus of each case over `{x}` (columns) and `{y}` (rows).\n\n| \
+        "## Stability map: `{}` × `{}`\n\nStatus of each case over `{x}` (columns) and `{y}` \
+         (rows); where other axes vary too, the worst status of the cell's cases.\n\n| \
          {} \\ {} | {} |\n|---|{}\n",
+        short(x),
+        short(y),
         short(y),
         short(x),
         xs.join(" | "),
@@ -678,7 +681,12 @@ fn stability(study: &StudyDef, df: &DataFrame, x: &str, y: &str) -> Result<Secti
         y,
         &format!("{}: status over {} and {}", study.name, short(x), short(y)),
     )?;
-    Ok((md, Some(("stability.svg".into(), svg))))
+    let file = format!(
+        "stability_{}_{}.svg",
+        crate::study::sanitise(&short(x)),
+        crate::study::sanitise(&short(y))
+    );
+    Ok((md, Some((file, svg))))
 }
 
 fn trend(study: &StudyDef, df: &DataFrame, x: &str, series: Option<&str>) -> Result<Section> {

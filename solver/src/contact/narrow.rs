@@ -563,7 +563,19 @@ fn half_edge_contacts(
             for (end, tau) in [lo, hi].into_iter().enumerate() {
                 let q = pv + (pm - pv) * tau;
                 let depth = -(q - pb[k]).dot(&n);
-                if depth <= 0.0 {
+                // A contact point must lie within the reach behind the chosen face and not further
+                // outside any other face of B than it is deep (a point at a face's end, over the
+                // corner, is on the line of the next face). A half-edge nearly perpendicular to a face projects
+                // onto it over a sliver while its end lies far behind the face line, outside B:
+                // such a point is not a contact, and as the sliver widened its force grew at a fixed
+                // "depth" and created energy (a fragmenting run diverged that way).
+                if depth <= 0.0
+                    || depth > reach
+                    || faces
+                        .iter()
+                        .enumerate()
+                        .any(|(j, &(_, nj, _))| (q - pb[j]).dot(&nj) > depth)
+                {
                     continue;
                 }
                 out.push(Candidate {
