@@ -1,8 +1,52 @@
-//! Diagnostic: runs a fragmenting paper scene to just before it diverges, then steps and prints
-//! the energy ledger, to find which term creates energy.
+//! Diagnostic for fragmenting runs that diverge: runs the paper's B = 1 m scene with an exponential
+//! size–strength curve to `T_STOP`, then steps on, printing the energy ledger and the largest
+//! overlap area between any two elements' current polygons (with whether they are bonded).
 //! `cargo run --release -p indent-solver --example diverge -- T_STOP RATE [mc|cut]`
+use solver::geometry::{aabb, clip_by_line, signed_area};
+use solver::math::Vec2;
 use solver::observer::Silent;
-use solver::{Scene, Simulation};
+use solver::{BondState, Scene, Simulation, System};
+
+/// Area of the intersection of two convex CCW polygons.
+fn overlap_area(p: &[Vec2], q: &[Vec2]) -> f64 {
+    let mut cur = p.to_vec();
+    let m = q.len();
+    for k in 0..m {
+        let (a, b) = (q[k], q[(k + 1) % m]);
+        let e = b - a;
+        let (inside, _) = clip_by_line(&cur, a, Vec2::new(e.y, -e.x));
+        cur = inside;
+        if cur.len() < 3 {
+            return 0.0;
+        }
+    }
+    signed_area(&cur).abs()
+}
+
+/// The pair with the largest overlap relative to the smaller area: (ratio, i, j, bonded).
+fn worst_overlap(sys: &System) -> (f64, usize, usize, bool) {
+    let el = &sys.elements;
+    let polys: Vec<Vec<Vec2>> = (0..el.len()).map(|i| el.current_polygon(i)).collect();
+    let boxes: Vec<_> = polys.iter().map(|p| aabb(p)).collect();
+    let mut worst = (0.0, 0, 0, false);
+    for i in 0..polys.len() {
+        for j in i + 1..polys.len() {
+            if !boxes[i].intersects(&boxes[j]) {
+                continue;
+            }
+            let r = overlap_area(&polys[i], &polys[j]) / el.area[i].min(el.area[j]);
+            if r > worst.0 {
+                let bonded = (0..sys.bonds.len()).any(|k| {
+                    sys.bonds.state[k] == BondState::Intact
+                        && ((sys.bonds.a[k] as usize, sys.bonds.b[k] as usize) == (i, j)
+                            || (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize) == (j, i))
+                });
+                worst = (r, i, j, bonded);
+            }
+        }
+    }
+    worst
+}
 
 fn main() {
     let arg = |i: usize, d: f64| {
@@ -36,18 +80,17 @@ fn main() {
         let r = sys.step();
         let e = sys.energies();
         if s % 200 == 0 || r.is_err() {
+            let (ov, i, j, bonded) = worst_overlap(sys);
             println!(
-                "step {s} KE {:.3e} Eel {:.3e} Eb {:.3e} W {:.3e} damp {:.3e} contact {:.3e} fric {:.3e} frac {:.3e} plast {:.3e} err {:.3e}",
+                "step {s} KE {:.3e} Eel {:.3e} W {:.3e} contact {:.3e} fric {:.3e} frac {:.3e} \
+                 worst overlap {:.2e} of ({i}, {j}) bonded {bonded}",
                 e.kinetic,
                 e.elastic_elements,
-                e.elastic_bonds,
                 e.external_work,
-                e.damping,
                 e.contact,
                 e.friction,
                 e.fracture,
-                e.plastic,
-                sys.energy_error().0
+                ov
             );
         }
         if let Err(h) = r {
