@@ -42,13 +42,16 @@ pub enum SizeStrength {
 }
 
 impl Default for SizeStrength {
-    /// The paper's shape with an uncalibrated rate: exponential below 0.32 m, rate 4 /m, cap 4
-    /// (the calibration study fits these).
+    /// The paper's shape, calibrated by the `calibration` study: exponential below 0.32 m at rate
+    /// 10 /m, no cap in effect (s(0) = 24.5). Of the rates 4, 7, 10 and 13 /m it has the smallest
+    /// root-mean-square log error against the paper's three peaks (1.92) among those that run all
+    /// three widths to collapse without diverging; the model still falls short of the paper by a
+    /// factor 5–7 (see `reports/calibration/summary.md` for why).
     fn default() -> Self {
         SizeStrength::Exponential {
             l0: 0.32,
-            rate: 4.0,
-            cap: 4.0,
+            rate: 10.0,
+            cap: 1000.0,
         }
     }
 }

@@ -23,6 +23,10 @@ pub const BUILTIN: &[Builtin] = &[
         text: include_str!("../defs/size-effect.toml"),
     },
     Builtin {
+        name: "calibration",
+        text: include_str!("../defs/calibration.toml"),
+    },
+    Builtin {
         name: "mesh-convergence",
         text: include_str!("../defs/mesh-convergence.toml"),
     },

@@ -162,6 +162,9 @@ pub fn render(
             svgs.push((name, svg));
         }
     }
+    if !study.findings.trim().is_empty() {
+        let _ = writeln!(md, "## Findings\n\n{}\n", study.findings.trim());
+    }
     Ok((md, svgs))
 }
 
@@ -690,14 +693,40 @@ fn stability(study: &StudyDef, df: &DataFrame, x: &str, y: &str) -> Result<Secti
 }
 
 fn trend(study: &StudyDef, df: &DataFrame, x: &str, series: Option<&str>) -> Result<Section> {
-    let series_col = series.map_or(lit("all"), |s| col(s).cast(DataType::String));
+    // The series label: the series axis, or all axes of its zip group (joined by " / ") when it
+    // varies together with others, so that zipped variants are not averaged together.
+    let labels: Vec<String> = match series {
+        None => vec!["all".to_string(); df.height()],
+        Some(s) => {
+            let group: Vec<String> = study
+                .dims
+                .iter()
+                .find(|d| d.iter().any(|a| a.key == s))
+                .map_or(vec![s.to_string()], |d| {
+                    d.iter().map(|a| a.key.clone()).collect()
+                });
+            let columns: Vec<Vec<String>> = group
+                .iter()
+                .map(|k| strings(df, k))
+                .collect::<Result<_>>()?;
+            (0..df.height())
+                .map(|r| {
+                    columns
+                        .iter()
+                        .map(|c| c[r].clone())
+                        .collect::<Vec<_>>()
+                        .join(" / ")
+                })
+                .collect()
+        }
+    };
     // Mean peak per (x, series) cell, then each series' change from its value at the largest x
     // (a join of the cells with the last cell of each series).
     let cells = df
         .clone()
         .lazy()
+        .with_column(Series::new("series".into(), labels).lit().alias("series"))
         .filter(col("p_peak_mpa").is_not_null())
-        .with_column(series_col.alias("series"))
         .group_by([col(x), col("series")])
         .agg([col("p_peak_mpa").mean().alias("p")])
         .sort([x], SortMultipleOptions::default());

@@ -4,6 +4,7 @@
 //!
 //! ```toml
 //! description = "The paper's three indenter widths"
+//! findings = "What the results show (Markdown, optional): the report's last section."
 //! preset = "paper-b1.0"            # base scene (optional; default: the default scene)
 //!
 //! [scene]                          # inline changes to the base scene: any scene key
@@ -224,6 +225,7 @@ pub struct ReportSpec {
 struct RawStudy {
     name: Option<String>,
     description: Option<String>,
+    findings: Option<String>,
     preset: Option<String>,
     #[serde(default)]
     scene: Table,
@@ -253,6 +255,8 @@ pub struct StudyDef {
     pub name: String,
     /// What the study covers.
     pub description: String,
+    /// What its results show, in Markdown (the report's closing section; optional).
+    pub findings: String,
     /// Where it came from (a path, or `built-in study NAME`), for messages.
     pub origin: String,
     /// The base preset, if any.
@@ -376,6 +380,7 @@ impl StudyDef {
         let study = Self {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),
+            findings: raw.findings.unwrap_or_default(),
             origin: file,
             preset: raw.preset,
             base,
