@@ -31,6 +31,10 @@ pub const BUILTIN: &[Builtin] = &[
         text: include_str!("../defs/mesh-convergence.toml"),
     },
     Builtin {
+        name: "mesh-peak",
+        text: include_str!("../defs/mesh-peak.toml"),
+    },
+    Builtin {
         name: "fluidity",
         text: include_str!("../defs/fluidity.toml"),
     },

@@ -363,6 +363,7 @@ pub fn size_table(df: &DataFrame) -> Result<DataFrame> {
         .agg([
             col("area_m2").first().alias("area_m2"),
             col("p_peak_mpa").mean().alias("p_model_mpa"),
+            col("t_peak_s").mean().alias("t_model_s"),
             col("p_peak_mpa").min().alias("p_min_mpa"),
             col("p_peak_mpa").max().alias("p_max_mpa"),
             len().alias("cases"),
@@ -375,6 +376,7 @@ pub fn size_table(df: &DataFrame) -> Result<DataFrame> {
         )
         .with_columns([
             (col("p_model_mpa") / col("p_paper_mpa")).alias("ratio"),
+            ((col("p_model_mpa") / col("p_paper_mpa") - lit(1.0)) * lit(100.0)).alias("error_pct"),
             (lit(7.40) * col("area_m2").pow(lit(-0.7))).alias("p_iso_mpa"),
             (lit(8.1) * col("area_m2").pow(lit(-0.5))).alias("p_masterson_mpa"),
         ])
@@ -392,7 +394,8 @@ fn pressure_area(study: &StudyDef, df: &DataFrame) -> Result<Section> {
         "## Peak pressure against contact area\n\nThe model's peak average pressure per \
          indenter width (mean over the cases with that width), the paper's values, and the \
          field curves ISO 19906 local `p = 7.40 A^-0.7` and Sanderson/Masterson \
-         `p ≈ 8.1 A^-0.5` (MPa, A in m² = B × 1 m).\n\n",
+         `p ≈ 8.1 A^-0.5` (MPa, A in m² = B × 1 m). The paper's collapse for B = 1 m comes \
+         about 0.3 s after contact.\n\n",
     );
     md.push_str(&markdown_table(
         &t,
@@ -403,6 +406,8 @@ fn pressure_area(study: &StudyDef, df: &DataFrame) -> Result<Section> {
             ("p_model_mpa", "model p (MPa)", Fmt::Fixed(3)),
             ("p_paper_mpa", "paper p (MPa)", Fmt::Fixed(1)),
             ("ratio", "model / paper", Fmt::Fixed(3)),
+            ("error_pct", "error (%)", Fmt::Fixed(1)),
+            ("t_model_s", "model t at peak (s)", Fmt::Fixed(3)),
             ("p_iso_mpa", "ISO 19906 (MPa)", Fmt::Fixed(2)),
             ("p_masterson_mpa", "Masterson (MPa)", Fmt::Fixed(2)),
         ],
