@@ -163,7 +163,17 @@ pub fn render(
         }
     }
     if !study.findings.trim().is_empty() {
-        let _ = writeln!(md, "## Findings\n\n{}\n", study.findings.trim());
+        if study.overrides.is_empty() {
+            let _ = writeln!(md, "## Findings\n\n{}\n", study.findings.trim());
+        } else {
+            // The findings describe the study as defined; a variant's numbers differ.
+            let _ = writeln!(
+                md,
+                "## Findings\n\nThis run changed the study (`{}`), so the findings of the study as \
+                 defined, in its committed report, may not apply.\n",
+                study.overrides.join("`, `")
+            );
+        }
     }
     Ok((md, svgs))
 }
