@@ -37,7 +37,10 @@ pub fn render(
             .caption(title, TITLE)
             .margin(15)
             .x_label_area_size(50)
-            .y_label_area_size(70)
+            // Wide enough for the longest row label (about 7 px a character) and the axis title.
+            .y_label_area_size(
+                (40 + 7 * ys.iter().map(|y| y.chars().count()).max().unwrap_or(4)) as u32,
+            )
             .build_cartesian_2d(-0.5..(nx as f64 - 0.5), -0.5..(ny as f64 - 0.5))
             .map_err(err)?;
         chart
