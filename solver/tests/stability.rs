@@ -8,7 +8,8 @@
 //! side, for every damping and for a low, the default and a very high bond penalty: 0.9 (just
 //! inside) runs to the end time, 1.5 (clearly outside) is reported `diverged` — a typed result, not
 //! a panic, and not mistaken for the paper's degenerate stop although the blow-up over-stresses
-//! elements at once.
+//! elements at once. A third test marks the boundary along the contact penalty, which the step
+//! estimate does not include.
 
 use solver::{Damping, Scene, Simulation, Status, observer::Silent};
 
@@ -75,5 +76,31 @@ fn clearly_outside_the_critical_step_is_reported_diverged() {
             Status::Diverged,
             "safety {safety}, penalty {penalty}, {damping:?}"
         );
+    }
+}
+
+/// The contact penalty is not in the step estimate (ω_max comes from elements and bonds only), so
+/// the boundary also runs along the contact stiffness: at safety 0.9, K_n = K_s = 1e11 Pa (below
+/// the bond penalty 50 E = 1.75e11 Pa; the paper's value is 1e10) runs to the end, and 1e13 Pa is
+/// reported `diverged`. The `stability-contact` study maps the values between.
+#[test]
+fn contact_penalty_far_above_the_bond_penalty_diverges() {
+    for (k, stable) in [(1e11, true), (1e13, false)] {
+        let mut s = scene(0.9, 50.0, Damping::None);
+        s.contact.normal_stiffness = k;
+        s.contact.shear_stiffness = k;
+        let status = match Simulation::new(&s) {
+            Ok(mut sim) => sim.run(&mut Silent).status,
+            Err(e) => panic!("scene: {e}"),
+        };
+        eprintln!("contact penalty {k:e} Pa at safety 0.9: {status:?}");
+        if stable {
+            assert!(
+                matches!(status, Status::Finished | Status::Degenerate),
+                "K = {k}: {status:?}"
+            );
+        } else {
+            assert_eq!(status, Status::Diverged, "K = {k}");
+        }
     }
 }

@@ -229,18 +229,26 @@ pub fn section(
         }
         _ => md.push_str("\nNo fit: fewer than two values of the parameter with peaks.\n\n"),
     }
-    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for (w, p) in &widths {
+    // Each width's model line and the paper's value share a colour; the paper's is thin.
+    let mut lines: Vec<plots::trend::Line> = Vec::new();
+    for (c, (w, p)) in widths.iter().enumerate() {
         let pts: Vec<(f64, f64)> = (0..cells.height())
             .filter(|&k| cw[k] == *w && cp[k].is_finite())
             .map(|k| (cx[k], cp[k]))
             .collect();
-        lines.push((format!("model B = {w} m"), pts));
+        lines.push(plots::trend::Line {
+            label: format!("model B = {w} m"),
+            points: pts,
+            colour: c,
+            reference: false,
+        });
         if let (Some(lo), Some(hi)) = (xs.first(), xs.last()) {
-            lines.push((
-                format!("paper B = {w} m: {p} MPa"),
-                vec![(*lo, *p), (*hi, *p)],
-            ));
+            lines.push(plots::trend::Line {
+                label: format!("paper B = {w} m: {p} MPa"),
+                points: vec![(*lo, *p), (*hi, *p)],
+                colour: c,
+                reference: true,
+            });
         }
     }
     let name = study
@@ -248,12 +256,13 @@ pub fn section(
         .into_iter()
         .find(|(k, _)| k == x)
         .map_or(x.to_string(), |(_, s)| s);
-    let svg = plots::trend::render(
+    let svg = plots::trend::render_lines(
         &lines,
         x,
         "peak pressure (MPa)",
         false,
         &format!("{}: peak pressure against {name}", study.name),
+        plotters::prelude::SeriesLabelPosition::MiddleRight,
     )?;
     Ok((md, Some(("calibration.svg".into(), svg))))
 }

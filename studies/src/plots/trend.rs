@@ -16,11 +16,53 @@ pub fn render(
     log_x: bool,
     title: &str,
 ) -> Result<String> {
-    // From a 1-2-5 value below the smallest x, not a power of ten: 7.5..60 should not start at 1.
-    let (x0, x1) = log_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.0)), 1.2);
-    let xmin = series
+    let styled: Vec<Line> = series
         .iter()
-        .flat_map(|s| s.1.iter().map(|p| p.0))
+        .enumerate()
+        .map(|(i, (label, pts))| Line {
+            label: label.clone(),
+            points: pts.clone(),
+            colour: i,
+            reference: false,
+        })
+        .collect();
+    render_lines(
+        &styled,
+        x_desc,
+        y_desc,
+        log_x,
+        title,
+        SeriesLabelPosition::LowerRight,
+    )
+}
+
+/// One line of [`render_lines`].
+#[derive(Clone, Debug)]
+pub struct Line {
+    /// Legend label.
+    pub label: String,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+    /// Index into the series palette (lines that belong together share it).
+    pub colour: usize,
+    /// A reference value (thin, no markers) rather than data.
+    pub reference: bool,
+}
+
+/// Like [`render`], with each line's colour and style and the legend's place given.
+pub fn render_lines(
+    lines: &[Line],
+    x_desc: &str,
+    y_desc: &str,
+    log_x: bool,
+    title: &str,
+    legend_at: SeriesLabelPosition,
+) -> Result<String> {
+    // From a 1-2-5 value below the smallest x, not a power of ten: 7.5..60 should not start at 1.
+    let (x0, x1) = log_range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)), 1.2);
+    let xmin = lines
+        .iter()
+        .flat_map(|l| l.points.iter().map(|p| p.0))
         .filter(|v| *v > 0.0)
         .fold(f64::INFINITY, f64::min);
     let x0 = [5.0, 2.0, 1.0]
@@ -28,7 +70,7 @@ pub fn render(
         .map(|m| m * x0)
         .find(|v| *v <= xmin)
         .unwrap_or(x0);
-    let (y0, y1) = zero_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.1)));
+    let (y0, y1) = zero_range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -56,20 +98,27 @@ pub fn render(
                     .y_label_formatter(&|v| tick(*v))
                     .draw()
                     .map_err(err)?;
-                for (i, (label, pts)) in series.iter().enumerate() {
-                    let colour = series_colour(i);
+                for line in lines {
+                    let (pts, reference) = (&line.points, line.reference);
+                    let colour = series_colour(line.colour);
+                    let width = if reference { 1 } else { 2 };
                     chart
-                        .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
+                        .draw_series(LineSeries::new(
+                            pts.iter().copied(),
+                            colour.stroke_width(width),
+                        ))
                         .map_err(err)?
-                        .label(label)
+                        .label(line.label.as_str())
                         .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+                            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(width))
                         });
-                    chart
-                        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
-                        .map_err(err)?;
+                    if !reference {
+                        chart
+                            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                            .map_err(err)?;
+                    }
                 }
-                legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+                legend(&mut chart, legend_at.clone())?;
             }};
         }
         if log_x {
@@ -79,7 +128,7 @@ pub fn render(
                     .map_err(err)?
             );
         } else {
-            let (x0, x1) = zero_range(series.iter().flat_map(|s| s.1.iter().map(|p| p.0)));
+            let (x0, x1) = zero_range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
             draw!(
                 builder(&root)
                     .build_cartesian_2d(x0..x1, y0..y1)
