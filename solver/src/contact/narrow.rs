@@ -565,10 +565,11 @@ fn half_edge_contacts(
                 let depth = -(q - pb[k]).dot(&n);
                 // A contact point must lie within the reach behind the chosen face and not further
                 // outside any other face of B than it is deep (a point at a face's end, over the
-                // corner, is on the line of the next face). A half-edge nearly perpendicular to a face projects
-                // onto it over a sliver while its end lies far behind the face line, outside B:
-                // such a point is not a contact, and as the sliver widened its force grew at a fixed
-                // "depth" and created energy (a fragmenting run diverged that way).
+                // corner, is on the line of the next face). A half-edge nearly perpendicular to a
+                // face projects onto it over a sliver while its end lies far behind the face line,
+                // outside B: such a point is not a contact, and as the sliver widened its force
+                // grew at a fixed "depth" and created energy. (That was one source of energy in
+                // fragmenting runs; another remains, see `examples/diverge.rs`.)
                 if depth <= 0.0
                     || depth > reach
                     || faces
