@@ -1,7 +1,7 @@
 //! Where the first bonds break: runs the paper's scene with an exponential size–strength curve
-//! until `N` bonds have broken (or the run ends) and prints, by the size of the smaller element of
-//! each broken bond, how many broke and the strength factor s there, and the depth and distance
-//! from the indenter edge of the first ones. Shows whether failure starts in the fine zone (where
+//! until `N` bonds have broken (or the run ends), prints each broken bond as it breaks (time, size
+//! of its smaller element, strength factor s, distance from the indenter edge, depth, limits), and
+//! then how many broke at each element size. Shows whether failure starts in the fine zone (where
 //! the size effect acts) or outside it.
 //! `cargo run --release -p indent-solver --example where_bonds_break -- WIDTH RATE [N]`
 use solver::{BondState, Scene, Simulation};
@@ -29,36 +29,45 @@ fn main() {
     };
     let top = scene.layer.thickness;
     let b = 0.5 * width;
+    // Each bond is reported once, when it is first seen broken (splits add bonds, so the list
+    // grows); `by_size` counts the broken bonds by the size of their smaller element.
+    let mut seen: Vec<bool> = Vec::new();
+    let mut by_size: Vec<(f64, f64, usize)> = Vec::new();
     let mut reported = 0;
     let sys = sim.system_mut();
     let mut step = 0u64;
-    while sys.time < 0.45 {
+    while sys.time < 0.45 && reported < n {
         if sys.step().is_err() {
             break;
         }
         step += 1;
-        let broken: Vec<usize> = (0..sys.bonds.len())
-            .filter(|&k| sys.bonds.state[k] == BondState::Broken)
-            .collect();
-        if broken.len() > reported {
-            for &k in broken.iter().skip(reported) {
-                let (a, c) = (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize);
-                let size = sys.elements.size[a].min(sys.elements.size[c]);
-                let x = 0.5 * (sys.elements.ref_centroid[a] + sys.elements.ref_centroid[c]);
-                println!(
-                    "t {:.4} s bond {k}: size {:.3} m, s = {:.2}, x − b = {:+.3} m, depth {:.3} m, limits T {:.2} c {:.2} MPa",
-                    sys.time,
-                    size,
-                    0.5 * (sys.elements.strength[a] + sys.elements.strength[c]),
-                    x.x - b,
-                    top - x.y,
-                    sys.bonds.tension_limit[k] / 1e6,
-                    sys.bonds.cohesion_limit[k] / 1e6
-                );
+        seen.resize(sys.bonds.len(), false);
+        for k in 0..sys.bonds.len() {
+            if seen[k] || sys.bonds.state[k] != BondState::Broken {
+                continue;
             }
-            reported = broken.len();
-            if reported >= n {
-                break;
+            seen[k] = true;
+            reported += 1;
+            let (a, c) = (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize);
+            let size = sys.elements.size[a].min(sys.elements.size[c]);
+            let factor = 0.5 * (sys.elements.strength[a] + sys.elements.strength[c]);
+            let x = 0.5 * (sys.elements.ref_centroid[a] + sys.elements.ref_centroid[c]);
+            println!(
+                "t {:.4} s bond {k}: size {:.3} m, s = {:.2}, x − b = {:+.3} m, depth {:.3} m, limits T {:.2} c {:.2} MPa",
+                sys.time,
+                size,
+                factor,
+                x.x - b,
+                top - x.y,
+                sys.bonds.tension_limit[k] / 1e6,
+                sys.bonds.cohesion_limit[k] / 1e6
+            );
+            match by_size
+                .iter_mut()
+                .find(|e| (e.0 - size).abs() < 1e-3 * size)
+            {
+                Some(e) => e.2 += 1,
+                None => by_size.push((size, factor, 1)),
             }
         }
     }
@@ -66,4 +75,8 @@ fn main() {
         "{reported} bonds broken after {step} steps, t = {:.4} s",
         sys.time
     );
+    by_size.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for (size, factor, count) in by_size {
+        println!("  size {size:.3} m (s = {factor:.2}): {count} broken");
+    }
 }
