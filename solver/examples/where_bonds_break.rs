@@ -42,11 +42,11 @@ fn main() {
         }
         step += 1;
         seen.resize(sys.bonds.len(), false);
-        for k in 0..sys.bonds.len() {
-            if seen[k] || sys.bonds.state[k] != BondState::Broken {
+        for (k, done) in seen.iter_mut().enumerate() {
+            if *done || sys.bonds.state[k] != BondState::Broken {
                 continue;
             }
-            seen[k] = true;
+            *done = true;
             reported += 1;
             let (a, c) = (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize);
             let size = sys.elements.size[a].min(sys.elements.size[c]);
