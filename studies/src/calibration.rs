@@ -81,10 +81,7 @@ pub fn section(
     df: &DataFrame,
     x: &str,
 ) -> Result<(String, Option<(String, String)>)> {
-    let paper = df!(
-        "width_m" => PAPER.iter().map(|p| p.0).collect::<Vec<_>>(),
-        "p_paper_mpa" => PAPER.iter().map(|p| p.1).collect::<Vec<_>>(),
-    )?;
+    let paper = crate::report::paper_table()?;
     // One row per (x, width): the mean peak, with the error against the paper.
     let cells = df
         .clone()

@@ -358,13 +358,18 @@ fn pressure_time(study: &StudyDef, df: &DataFrame, histories: &DataFrame) -> Res
     Ok((md, Some(("pressure_time.svg".into(), svg))))
 }
 
+/// The paper's peaks as a table: `width_m`, `p_paper_mpa`.
+pub fn paper_table() -> Result<DataFrame> {
+    Ok(df!(
+        "width_m" => PAPER.iter().map(|p| p.0).collect::<Vec<_>>(),
+        "p_paper_mpa" => PAPER.iter().map(|p| p.1).collect::<Vec<_>>(),
+    )?)
+}
+
 /// The size-effect table: the model's peak per width (a group-by over the cases) joined with the
 /// paper's values, and the field curves at the same areas.
 pub fn size_table(df: &DataFrame) -> Result<DataFrame> {
-    let paper = df!(
-        "width_m" => PAPER.iter().map(|p| p.0).collect::<Vec<_>>(),
-        "p_paper_mpa" => PAPER.iter().map(|p| p.1).collect::<Vec<_>>(),
-    )?;
+    let paper = paper_table()?;
     let t = df
         .clone()
         .lazy()

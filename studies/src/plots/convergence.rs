@@ -73,19 +73,11 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                 .y_label_area_size(70)
                 .build_cartesian_2d((hx0..hx1).log_scale(), (y0..y1).log_scale())
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .light_line_style(super::light_grid())
-                .x_desc("fine element size h (m)")
-                .y_desc("|p − p_extrapolated| (MPa)")
-                .label_style(LABEL)
-                .axis_desc_style(LABEL)
-                .x_labels(LOG_LABELS)
-                .y_labels(LOG_LABELS)
-                .x_label_formatter(&|v| log_tick(*v))
-                .y_label_formatter(&|v| log_tick(*v))
-                .draw()
-                .map_err(err)?;
+            super::log_log_mesh(
+                &mut chart,
+                "fine element size h (m)",
+                "|p − p_extrapolated| (MPa)",
+            )?;
             chart
                 .draw_series(LineSeries::new(
                     errors.iter().copied(),

@@ -40,6 +40,31 @@ where
         .map_err(err)
 }
 
+/// Draws the grid, axis descriptions and 1-2-5 tick labels of a log–log chart, in the style every
+/// figure shares.
+pub fn log_log_mesh<'a, DB>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>,
+    x_desc: &str,
+    y_desc: &str,
+) -> anyhow::Result<()>
+where
+    DB: DrawingBackend + 'a,
+{
+    chart
+        .configure_mesh()
+        .light_line_style(light_grid())
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(LABEL)
+        .axis_desc_style(LABEL)
+        .x_labels(LOG_LABELS)
+        .y_labels(LOG_LABELS)
+        .x_label_formatter(&|v| log_tick(*v))
+        .y_label_formatter(&|v| log_tick(*v))
+        .draw()
+        .map_err(err)
+}
+
 /// An sRGB `0xRRGGBB` as a plotters colour.
 pub fn rgb(c: u32) -> RGBColor {
     RGBColor((c >> 16) as u8, (c >> 8) as u8, c as u8)

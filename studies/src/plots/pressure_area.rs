@@ -1,7 +1,7 @@
 //! Peak pressure against contact area on log–log axes, with the paper's three points and the
 //! field curves (ISO 19906 local, Sanderson/Masterson).
 
-use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb};
+use super::{SIZE, TITLE, err, legend, log_range, rgb};
 use crate::reference::{PAPER, iso19906, masterson};
 use crate::results::f64s;
 use anyhow::Result;
@@ -45,19 +45,11 @@ pub fn render(table: &DataFrame, model_label: &str, title: &str) -> Result<Strin
             .y_label_area_size(70)
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
             .map_err(err)?;
-        chart
-            .configure_mesh()
-            .light_line_style(super::light_grid())
-            .x_desc("contact area A = B × 1 m (m²)")
-            .y_desc("peak average pressure p (MPa)")
-            .label_style(LABEL)
-            .axis_desc_style(LABEL)
-            .x_labels(LOG_LABELS)
-            .y_labels(LOG_LABELS)
-            .x_label_formatter(&|v| log_tick(*v))
-            .y_label_formatter(&|v| log_tick(*v))
-            .draw()
-            .map_err(err)?;
+        super::log_log_mesh(
+            &mut chart,
+            "contact area A = B × 1 m (m²)",
+            "peak average pressure p (MPa)",
+        )?;
         let curve = |f: fn(f64) -> f64| {
             (0..=60).map(move |i| {
                 let a = x0 * (x1 / x0).powf(f64::from(i) / 60.0);

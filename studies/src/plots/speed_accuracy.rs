@@ -1,7 +1,7 @@
 //! Speed against accuracy: the error of each case against its cost (wall time, element-steps),
 //! with the Pareto front marked.
 
-use super::{LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb, series_colour};
+use super::{SIZE, TITLE, err, legend, log_range, rgb, series_colour};
 use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -65,19 +65,7 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
                 .y_label_area_size(65)
                 .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .light_line_style(super::light_grid())
-                .x_desc(desc)
-                .y_desc("error of the peak pressure (%)")
-                .label_style(LABEL)
-                .axis_desc_style(LABEL)
-                .x_labels(LOG_LABELS)
-                .y_labels(LOG_LABELS)
-                .x_label_formatter(&|v| log_tick(*v))
-                .y_label_formatter(&|v| log_tick(*v))
-                .draw()
-                .map_err(err)?;
+            super::log_log_mesh(&mut chart, desc, "error of the peak pressure (%)")?;
             let oc: Vec<f64> = ok.iter().map(|&i| c[i]).collect();
             let oe: Vec<f64> = ok.iter().map(|&i| e[i]).collect();
             let front: Vec<(f64, f64)> = pareto(&oc, &oe).iter().map(|&k| (oc[k], oe[k])).collect();
