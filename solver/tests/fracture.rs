@@ -6,7 +6,7 @@
 use solver::boundary::PointLoad;
 use solver::fracture::{FailureParams, MeshLine, SplitMode, Strengths};
 use solver::geometry;
-use solver::math::{Mat2, Real, Vec2, mat2, vec2};
+use solver::math::{Real, Vec2, mat2, vec2};
 use solver::mesh;
 use solver::strength::{SizeStrength, StrengthSpec};
 use solver::{BondParams, BondState, Damping, Elastic, IntegratorParams, System};
@@ -255,20 +255,25 @@ fn bond_breaks_in_tension_at_tensile_strength() {
 #[test]
 fn bond_breaks_in_shear_at_coulomb_limit() {
     for sn in [0.0, 1.0e6, 3.0e6] {
-        let (_, ts) = break_specimen(-sn, true, MeshLine::CutOff);
-        let expected = ICE.cohesion + ICE.friction.tan() * sn;
-        eprintln!(
-            "shear at σ_n = {:.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
-            sn / 1e6,
-            ts / 1e6,
-            expected / 1e6
-        );
-        assert!(
-            (ts / expected - 1.0).abs() < 0.01,
-            "σ_n = {sn}: broke at {ts}, expected {expected}"
-        );
+        assert_shear_break_at_coulomb_line(sn, MeshLine::CutOff);
     }
-    let _ = Mat2::zeros();
+}
+
+/// Shears the specimen under normal compression `sn` (Pa, negative: tension) with the mesh-line
+/// criterion `mesh_line` and asserts that it breaks at `c + μ σ_n` within 1%.
+fn assert_shear_break_at_coulomb_line(sn: Real, mesh_line: MeshLine) {
+    let (_, ts) = break_specimen(-sn, true, mesh_line);
+    let expected = ICE.cohesion + ICE.friction.tan() * sn;
+    eprintln!(
+        "{mesh_line:?}, shear at σ_n = {:+.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
+        sn / 1e6,
+        ts / 1e6,
+        expected / 1e6
+    );
+    assert!(
+        (ts / expected - 1.0).abs() < 0.01,
+        "{mesh_line:?}, σ_n = {sn}: broke at {ts}, expected {expected}"
+    );
 }
 
 /// The paper's eq. 1 alone on mesh lines (`mesh_line = "mohr-coulomb"`): `|τ| > c + μσ` with σ
@@ -288,17 +293,6 @@ fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
     );
     assert!((tn / apex - 1.0).abs() < 0.01, "broke at {tn}, apex {apex}");
     for sn in [1.0e6, -1.0e6] {
-        let (_, ts) = break_specimen(-sn, true, mc);
-        let expected = ICE.cohesion + mu * sn;
-        eprintln!(
-            "eq. 1, shear at σ_n = {:+.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
-            sn / 1e6,
-            ts / 1e6,
-            expected / 1e6
-        );
-        assert!(
-            (ts / expected - 1.0).abs() < 0.01,
-            "σ_n = {sn}: broke at {ts}, expected {expected}"
-        );
+        assert_shear_break_at_coulomb_line(sn, mc);
     }
 }
