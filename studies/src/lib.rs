@@ -2,22 +2,27 @@
 //!
 //! What it is: everything around one simulation. A study file ([`study`]) names a base scene and
 //! axes over dotted scene paths; expansion gives validated cases with stable ids and content
-//! hashes; the runner ([`runner`]) runs them on a rayon pool with a hash-keyed cache, progress and
-//! failure isolation, one folder per case ([`case`]); the results are aggregated with polars
-//! ([`results`]) into tables and plotters figures ([`plots`]) that make a report ([`report`]).
-//! Built-in studies ([`builtin`]) are embedded in the binary `indent`.
+//! hashes; the runner ([`runner`]) runs them ([`case`]) on a rayon pool with progress and failure
+//! isolation, each in its folder ([`case_dir`]: the files and the hash-keyed cache), with a typed
+//! status ([`status`]); the results are aggregated with polars ([`results`]) into a report
+//! ([`report`]) of figure sections, one module per figure kind ([`figures`]: check, tables,
+//! SVG), and findings whose numbers are rendered from the results ([`findings`]). Built-in
+//! studies ([`builtin`]) are embedded in the binary `indent`.
 //!
 //! What it is not: physics. The solver is used only through its public API (`Scene`,
 //! `Simulation`, `Observer`).
 
 pub mod builtin;
-pub mod calibration;
 pub mod case;
+pub mod case_dir;
+pub mod figures;
+pub mod findings;
 pub mod frames;
 pub mod hash;
-pub mod plots;
+pub mod markdown;
 pub mod reference;
 pub mod report;
 pub mod results;
 pub mod runner;
+pub mod status;
 pub mod study;

@@ -5,6 +5,7 @@
 //! only ones that differ between two runs of the same study.
 
 use crate::runner::CaseResult;
+use crate::status::CaseStatus;
 use crate::study::{StudyDef, id_value};
 use anyhow::{Context, Result};
 use polars::prelude::{
@@ -83,7 +84,10 @@ pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
     ));
     cols.push(Column::new(
         "status".into(),
-        results.iter().map(|r| r.status()).collect::<Vec<_>>(),
+        results
+            .iter()
+            .map(|r| r.status.as_str())
+            .collect::<Vec<_>>(),
     ));
     cols.push(Column::new(
         "reason".into(),
@@ -95,7 +99,7 @@ pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
             })
             .collect::<Vec<_>>(),
     ));
-    let opt = |name: &str, get: &dyn Fn(&crate::case::Summary) -> f64| {
+    let opt = |name: &str, get: &dyn Fn(&crate::case_dir::Summary) -> f64| {
         Column::new(
             name.into(),
             results
@@ -104,7 +108,7 @@ pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
                 .collect::<Vec<Option<f64>>>(),
         )
     };
-    let int = |name: &str, get: &dyn Fn(&crate::case::Summary) -> u64| {
+    let int = |name: &str, get: &dyn Fn(&crate::case_dir::Summary) -> u64| {
         Column::new(
             name.into(),
             results
@@ -177,21 +181,9 @@ fn axis_column(key: &str, values: &[&Value]) -> Column {
 pub fn histories(results: &[CaseResult]) -> Result<DataFrame> {
     let mut frames = Vec::new();
     for r in results {
-        let path = r.dir.join("history.csv");
-        if !path.is_file() {
-            continue;
+        if let Some(df) = r.dir.read_history()? {
+            frames.push(df.lazy().with_column(lit(r.spec.id.as_str()).alias("id")));
         }
-        // Every history column as f64: CSV inference would read a column of zeros as integers
-        // in one case and as floats in another, and the union needs one schema.
-        let df = read_csv(&path)?;
-        let cols = df
-            .columns()
-            .iter()
-            .map(|c| c.cast(&DataType::Float64))
-            .collect::<Result<Vec<_>, _>>()
-            .with_context(|| format!("{}: non-numeric history", path.display()))?;
-        let df = DataFrame::new_infer_height(cols)?;
-        frames.push(df.lazy().with_column(lit(r.spec.id.as_str()).alias("id")));
     }
     if frames.is_empty() {
         return Ok(DataFrame::empty());
@@ -218,13 +210,13 @@ pub fn write(df: &DataFrame, dir: &Path) -> Result<()> {
     ParquetWriter::new(&mut parquet)
         .finish(&mut df)
         .context("encoding results.parquet")?;
-    crate::case::write_atomic(&dir.join("results.parquet"), &parquet)?;
+    crate::case_dir::write_atomic(&dir.join("results.parquet"), &parquet)?;
     let mut csv = Vec::new();
     CsvWriter::new(&mut csv)
         .include_header(true)
         .finish(&mut df)
         .context("encoding results.csv")?;
-    crate::case::write_atomic(&dir.join("results.csv"), &csv)?;
+    crate::case_dir::write_atomic(&dir.join("results.csv"), &csv)?;
     Ok(())
 }
 
@@ -254,4 +246,12 @@ pub fn strings(df: &DataFrame, name: &str) -> Result<Vec<String>> {
         .iter()
         .map(|v| v.unwrap_or("").to_string())
         .collect())
+}
+
+/// The `status` column as typed statuses (the one place its text is parsed).
+pub fn statuses(df: &DataFrame) -> Result<Vec<CaseStatus>> {
+    strings(df, "status")?
+        .iter()
+        .map(|s| CaseStatus::parse(s).with_context(|| format!("unknown status `{s}`")))
+        .collect()
 }

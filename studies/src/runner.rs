@@ -1,21 +1,22 @@
 //! Running a study's cases: a rayon pool over cases, a cache keyed by the case hash, progress on a
 //! terminal or as plain lines, and failure isolation.
 //!
-//! Each case lives in `<out>/cases/<id>/`. [`crate::case::run_case_with`] writes every file
-//! atomically and `summary.json` last, holding the case's hash: a case is cached exactly when its
-//! `summary.json` exists with the current hash (and, if frames are asked for, its frames exist).
-//! A study killed part way therefore loses no finished case, and a rerun computes only the cases
-//! that are missing or whose scene or solver changed.
+//! Each case lives in its [`CaseDir`], `<out>/cases/<id>/`, which owns the files and the cache
+//! check ([`CaseDir::cached`]): a rerun computes only the cases that are missing or whose scene or
+//! solver changed, and a study killed part way loses no finished case.
 //!
 //! A case that diverges or degenerates is a result with its status. A case that cannot run at all
 //! (an I/O error, a panic in the solver) is a result with status `error` and the message; it does
 //! not stop the other cases.
 
-use crate::case::{CaseMeta, CaseOptions, Summary};
+use crate::case::CaseOptions;
+use crate::case_dir::{CaseDir, CaseMeta, Summary};
+use crate::figures::Figure;
+use crate::status::CaseStatus;
 use crate::study::{CaseSpec, StudyDef};
 use anyhow::{Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -65,7 +66,7 @@ impl RunOptions {
         Self {
             jobs,
             frames,
-            final_frame: frames || study.report.figures.contains(&crate::study::Figure::Frames),
+            final_frame: frames || study.report.figures.contains(&Figure::Frames),
             ..Self::default()
         }
     }
@@ -77,7 +78,9 @@ pub struct CaseResult {
     /// The case.
     pub spec: CaseSpec,
     /// Its folder.
-    pub dir: PathBuf,
+    pub dir: CaseDir,
+    /// How it ended.
+    pub status: CaseStatus,
     /// Its summary (`None` if it could not run).
     pub summary: Option<Summary>,
     /// Why it could not run.
@@ -87,25 +90,35 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
-    /// `finished`, `collapsed`, `degenerate`, `diverged`, or `error`.
-    pub fn status(&self) -> String {
-        match &self.summary {
-            Some(s) => serde_json::to_value(s.status)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_else(|| format!("{:?}", s.status)),
-            None => "error".to_string(),
+    /// A case that ran (now, or `cached`).
+    pub fn ran(spec: &CaseSpec, dir: CaseDir, summary: Summary, cached: bool) -> Self {
+        Self {
+            spec: spec.clone(),
+            dir,
+            status: summary.status.into(),
+            summary: Some(summary),
+            error: None,
+            cached,
         }
     }
 
-    /// The case diverged or could not run. A degenerate case is not a failure: an element at the
-    /// minimum split size is how the paper's runs end (an inverted element is reported the same
-    /// way, so read the reason).
-    pub fn failed(&self) -> bool {
-        match &self.summary {
-            Some(s) => s.status == solver::Status::Diverged,
-            None => true,
+    /// A case that could not run, and why.
+    pub fn could_not_run(spec: &CaseSpec, dir: CaseDir, error: String) -> Self {
+        Self {
+            spec: spec.clone(),
+            dir,
+            status: CaseStatus::Error,
+            summary: None,
+            error: Some(error),
+            cached: false,
         }
+    }
+
+    /// The case diverged or could not run (see [`CaseStatus::failed`]). A degenerate case is not
+    /// a failure: an element at the minimum split size is how the paper's runs end (an inverted
+    /// element is reported the same way, so read the reason).
+    pub fn failed(&self) -> bool {
+        self.status.failed()
     }
 }
 
@@ -129,11 +142,6 @@ impl StudyRun {
     }
 }
 
-/// The folder of a case.
-pub fn case_dir(out: &Path, spec: &CaseSpec) -> PathBuf {
-    out.join("cases").join(&spec.id)
-}
-
 /// The scene as run: with default frame times when frames are asked for and the scene has none.
 fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
     let mut scene = spec.scene.clone();
@@ -141,49 +149,6 @@ fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
         scene.run.frames = vec![0.5 * scene.run.end_time, scene.run.end_time];
     }
     scene
-}
-
-/// The cached summary of a case, if it is complete for this hash.
-pub fn cached_summary(
-    dir: &Path,
-    spec: &CaseSpec,
-    frames: bool,
-    final_frame: bool,
-) -> Option<Summary> {
-    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
-    let summary: Summary = serde_json::from_str(&text).ok()?;
-    if summary.case.as_ref()?.hash != spec.hash || !dir.join("history.csv").is_file() {
-        return None;
-    }
-    // The requested frames, and the final frame unless the case diverged.
-    let wanted = scene_to_run(spec, frames).run.frames.len();
-    let json = frame_files(dir, "json");
-    let has_final = json
-        .iter()
-        .any(|p| p.file_stem().is_some_and(|s| s == "frame_final"));
-    let final_missing = final_frame && summary.status != solver::Status::Diverged && !has_final;
-    if json.len() < wanted || final_missing {
-        return None;
-    }
-    Some(summary)
-}
-
-/// Frame files of a case with this extension, sorted by name (= by time).
-pub fn frame_files(dir: &Path, ext: &str) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir.join("frames"))
-        .map(|rd| {
-            rd.flatten()
-                .map(|e| e.path())
-                .filter(|p| {
-                    p.extension().is_some_and(|e| e == ext)
-                        && p.file_name()
-                            .is_some_and(|n| n.to_string_lossy().starts_with("frame_"))
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
 }
 
 /// A rough cost estimate to run long cases first: elements grow as density², steps as the end
@@ -215,23 +180,13 @@ pub fn run_study(
     let slots: Vec<Mutex<Option<CaseResult>>> = (0..n).map(|_| Mutex::new(None)).collect();
     let mut todo = Vec::new();
     for (k, spec) in cases.iter().enumerate() {
-        let dir = case_dir(out, spec);
+        let dir = CaseDir::of(out, spec);
+        let frames = scene_to_run(spec, options.frames).run.frames.len();
         match (!options.force)
-            .then(|| cached_summary(&dir, spec, options.frames, options.final_frame))
+            .then(|| dir.cached(spec, frames, options.final_frame))
             .flatten()
         {
-            Some(summary) => {
-                put(
-                    &slots[k],
-                    CaseResult {
-                        spec: spec.clone(),
-                        dir,
-                        summary: Some(summary),
-                        error: None,
-                        cached: true,
-                    },
-                );
-            }
+            Some(summary) => put(&slots[k], CaseResult::ran(spec, dir, summary, true)),
             None => todo.push(k),
         }
     }
@@ -289,7 +244,7 @@ fn run_one(
     options: &RunOptions,
     display: &Display,
 ) -> CaseResult {
-    let dir = case_dir(out, spec);
+    let dir = CaseDir::of(out, spec);
     let scene = scene_to_run(spec, options.frames);
     let case_options = CaseOptions {
         meta: Some(CaseMeta {
@@ -301,9 +256,7 @@ fn run_one(
         final_frame: options.final_frame,
     };
     let bar = display.started(spec);
-    // A stale summary must not survive a partial rerun (it is rewritten last on success).
-    let _ = std::fs::remove_file(dir.join("summary.json"));
-    let _ = std::fs::remove_dir_all(dir.join("frames"));
+    dir.clear_results();
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         crate::case::run_case_with(&scene, &dir, &case_options, |f| {
             if let Some(b) = &bar {
@@ -314,30 +267,17 @@ fn run_one(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let (summary, error) = match run {
-        Ok(Ok(_)) => match std::fs::read_to_string(dir.join("summary.json"))
-            .context("reading back summary.json")
-            .and_then(|t| serde_json::from_str::<Summary>(&t).context("parsing summary.json"))
-        {
-            Ok(s) => (Some(s), None),
-            Err(e) => (None, Some(format!("{e:#}"))),
-        },
-        Ok(Err(e)) => (None, Some(format!("{e:#}"))),
+    match run {
+        Ok(Ok(summary)) => CaseResult::ran(spec, dir, summary, false),
+        Ok(Err(e)) => CaseResult::could_not_run(spec, dir, format!("{e:#}")),
         Err(panic) => {
             let msg = panic
                 .downcast_ref::<String>()
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_else(|| "unknown panic".into());
-            (None, Some(format!("solver panicked: {msg}")))
+            CaseResult::could_not_run(spec, dir, format!("solver panicked: {msg}"))
         }
-    };
-    CaseResult {
-        spec: spec.clone(),
-        dir,
-        summary,
-        error,
-        cached: false,
     }
 }
 
@@ -442,7 +382,7 @@ pub fn describe(r: &CaseResult) -> String {
         (Some(s), _) => format!(
             "{}: {}{}, peak {:.3} MPa at t = {:.4} s, {} steps, {:.1} s",
             r.spec.id,
-            r.status(),
+            r.status,
             s.reason
                 .as_deref()
                 .map(|x| format!(" ({x})"))

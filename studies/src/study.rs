@@ -157,58 +157,7 @@ pub enum StudyError {
     },
 }
 
-/// A figure of the report (one plot module each, see [`crate::plots`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Figure {
-    /// Pressure–time curves of every case (the paper's Fig. 9).
-    PressureTime,
-    /// Peak pressure against contact area, log–log, with the paper's points and field curves.
-    PressureArea,
-    /// Mesh convergence: the peak pressure against the fine element size h with the observed order.
-    Convergence,
-    /// Error against wall time and element-steps, with the Pareto front.
-    SpeedAccuracy,
-    /// Status of every case over two axes.
-    Stability {
-        /// Axis along x.
-        x: String,
-        /// Axis along y.
-        y: String,
-    },
-    /// The peak pressure against one axis, one line per value of another.
-    Trend {
-        /// Axis along x.
-        x: String,
-        /// Axis giving one line per value (optional).
-        series: Option<String>,
-    },
-    /// Element maps of each case's last frame: fragments and von Mises stress.
-    Frames,
-    /// Calibration against the paper's three peaks over one parameter axis: each width's peak
-    /// against the parameter, a log-linear fit per width, the parameter that minimises the
-    /// squared log errors of all three together, and the sensitivity `d ln p / dx`.
-    Calibration {
-        /// The calibrated parameter (an axis of the study).
-        x: String,
-    },
-}
-
-impl Figure {
-    /// The kind as written in study files.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Figure::PressureTime => "pressure-time",
-            Figure::PressureArea => "pressure-area",
-            Figure::Convergence => "convergence",
-            Figure::SpeedAccuracy => "speed-accuracy",
-            Figure::Stability { .. } => "stability",
-            Figure::Trend { .. } => "trend",
-            Figure::Frames => "frames",
-            Figure::Calibration { .. } => "calibration",
-        }
-    }
-}
+pub use crate::figures::Figure;
 
 /// What the report shows.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -396,23 +345,12 @@ impl StudyDef {
     }
 
     fn check_figures(&self) -> Result<(), StudyError> {
-        let width = String::from("indenter.width");
         for fig in &self.report.figures {
-            let named: Vec<&String> = match fig {
-                Figure::Stability { x, y } => vec![x, y],
-                Figure::Trend { x, series } => std::iter::once(x).chain(series).collect(),
-                Figure::Calibration { x } => vec![x, &width],
-                _ => Vec::new(),
-            };
-            for key in named {
-                if self.axis(key).is_none() {
-                    return Err(StudyError::Figure {
-                        file: self.origin.clone(),
-                        figure: fig.kind(),
-                        message: format!("`{key}` is not an axis of the study"),
-                    });
-                }
-            }
+            crate::figures::check(fig, self).map_err(|message| StudyError::Figure {
+                file: self.origin.clone(),
+                figure: fig.kind(),
+                message,
+            })?;
         }
         Ok(())
     }

@@ -128,7 +128,7 @@ fn diverged_case_is_a_row_not_an_abort() {
     );
     let cases = study.expand().unwrap();
     let run = run_study(&study, &cases, &out, &options(2)).unwrap();
-    let statuses: Vec<String> = run.results.iter().map(|r| r.status()).collect();
+    let statuses: Vec<String> = run.results.iter().map(|r| r.status.to_string()).collect();
     assert_eq!(statuses, ["finished", "diverged"]);
     assert_eq!(run.failed(), 1);
     let df = studies::results::table(&study, &run.results).unwrap();

@@ -2,7 +2,8 @@
 //! fragment (top row) and by von Mises stress (bottom row), with the indenter. Polygons are
 //! filled without outlines to keep the SVG small (the colours separate fragments).
 
-use super::{TITLE, err, rgb};
+use super::plot::{TITLE, err, light_grid, rgb};
+use super::{Context, Section, labels};
 use crate::frames::{Colouring, element_colours, von_mises};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -53,7 +54,7 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
                     .map_err(err)?;
                 chart
                     .configure_mesh()
-                    .light_line_style(super::light_grid())
+                    .light_line_style(light_grid())
                     .disable_mesh()
                     .x_labels(4)
                     .y_labels(4)
@@ -96,4 +97,35 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The section: each case's last frame (as [`crate::case_dir::CaseDir::last_frame`] reads it)
+/// in one figure; none if no case took frames.
+pub(super) fn section(cx: &Context) -> Result<Section> {
+    let (study, df) = (cx.study, cx.df);
+    let names = labels(study, df)?;
+    let mut frames = Vec::new();
+    for (r, (_, label)) in cx.results.iter().zip(&names) {
+        let Some(frame) = r.dir.last_frame()? else {
+            continue;
+        };
+        frames.push((
+            format!("{label}, t = {:.3} s", frame.time),
+            frame,
+            0.5 * r.spec.scene.indenter.width,
+        ));
+    }
+    let md = String::from(
+        "## Fragmentation frames\n\nEach case where it stopped, near the indenter (0 ≤ x ≤ 5b, \
+         the top 4b of the layer): fragments coloured (the intact body grey), and the von Mises \
+         stress.\n\n",
+    );
+    if frames.is_empty() {
+        return Ok(Section::new(
+            md + "No frames were taken (run with `--frames`).\n\n",
+            None,
+        ));
+    }
+    let svg = render(&frames, &format!("{}: where each case stopped", study.name))?;
+    Ok(Section::new(md, Some(("frames.svg".into(), svg))))
 }

@@ -1,6 +1,7 @@
 //! Pressure–time curves, one line per case (the paper's Fig. 9).
 
-use super::{LABEL, SIZE, TITLE, err, legend, series_colour, tick, zero_range};
+use super::plot::{LABEL, SIZE, TITLE, err, legend, light_grid, series_colour, tick, zero_range};
+use super::{Context, Section, labels};
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -54,7 +55,7 @@ pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) ->
             .map_err(err)?;
         chart
             .configure_mesh()
-            .light_line_style(super::light_grid())
+            .light_line_style(light_grid())
             .x_desc("time since first contact t (s)")
             .y_desc(desc)
             .label_style(LABEL)
@@ -77,4 +78,22 @@ pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) ->
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The section: what the curves show, and the figure (none without histories).
+pub(super) fn section(cx: &Context) -> Result<Section> {
+    let (study, df, histories) = (cx.study, cx.df, cx.histories);
+    let md = "## Pressure against time\n\nAverage contact pressure `p = F / (B/2)` of each case \
+              (the paper's Fig. 9), as the mean over each output interval where the solver \
+              records it (the peak is taken on that mean).\n\n"
+        .to_string();
+    if histories.height() == 0 {
+        return Ok(Section::new(md + "No histories.\n\n", None));
+    }
+    let svg = render(
+        histories,
+        &labels(study, df)?,
+        &format!("{}: pressure against time", study.name),
+    )?;
+    Ok(Section::new(md, Some(("pressure_time.svg".into(), svg))))
 }

@@ -1,7 +1,9 @@
 //! Speed against accuracy: the error of each case against its cost (wall time, element-steps),
 //! with the Pareto front marked.
 
-use super::{SIZE, TITLE, err, legend, log_range, rgb, series_colour};
+use super::plot::{SIZE, TITLE, err, legend, log_log_mesh, log_range, rgb, series_colour};
+use super::{Context, Section, abs};
+use crate::markdown::{Fmt, markdown_table};
 use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -65,7 +67,7 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
                 .y_label_area_size(65)
                 .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
                 .map_err(err)?;
-            super::log_log_mesh(&mut chart, desc, "error of the peak pressure (%)")?;
+            log_log_mesh(&mut chart, desc, "error of the peak pressure (%)")?;
             let oc: Vec<f64> = ok.iter().map(|&i| c[i]).collect();
             let oe: Vec<f64> = ok.iter().map(|&i| e[i]).collect();
             let front: Vec<(f64, f64)> = pareto(&oc, &oe).iter().map(|&k| (oc[k], oe[k])).collect();
@@ -102,6 +104,98 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The section: every case's error against the reference and its cost, with the Pareto fronts,
+/// and the figure. Exports `speed_accuracy.reference` (the reference case's peak, MPa).
+pub(super) fn section(cx: &Context) -> Result<Section> {
+    let (study, df) = (cx.study, cx.df);
+    // The reference is the most expensive setting: finest mesh, least mass scaling, smallest
+    // time-step factor.
+    let mut by = vec!["h_m".to_string()];
+    for k in ["numerics.mass_scaling", "numerics.safety_factor"] {
+        if study.axis(k).is_some() {
+            by.push(k.to_string());
+        }
+    }
+    let sorted = df
+        .clone()
+        .lazy()
+        .filter(col("p_peak_mpa").is_not_null())
+        .sort(by, SortMultipleOptions::default())
+        .collect()?;
+    let ref_id = strings(&sorted, "id")?.first().cloned().unwrap_or_default();
+    let ref_p = f64s(&sorted, "p_peak_mpa")?
+        .first()
+        .copied()
+        .unwrap_or(f64::NAN);
+    let group_key = if study.axis("mesh.density").is_some() {
+        col("mesh.density").cast(DataType::String)
+    } else {
+        lit("all")
+    };
+    let t = df
+        .clone()
+        .lazy()
+        .with_columns([
+            (abs(col("p_peak_mpa") - lit(ref_p)) / lit(ref_p.abs()) * lit(100.0))
+                .alias("error_pct"),
+            group_key.alias("group"),
+        ])
+        .sort(["element_steps"], SortMultipleOptions::default())
+        .collect()?;
+    let steps = f64s(&t, "element_steps")?;
+    let err = f64s(&t, "error_pct")?;
+    let wall = f64s(&t, "wall_s")?;
+    let ids = strings(&t, "id")?;
+    let non_ref = |i: &usize| ids[*i] != ref_id;
+    let front = |cost: &[f64]| {
+        let idx: Vec<usize> = (0..cost.len()).filter(non_ref).collect();
+        let c: Vec<f64> = idx.iter().map(|&i| cost[i]).collect();
+        let e: Vec<f64> = idx.iter().map(|&i| err[i]).collect();
+        let mut on = vec![false; cost.len()];
+        for k in pareto(&c, &e) {
+            on[idx[k]] = true;
+        }
+        on
+    };
+    let on_steps = front(&steps);
+    let on_wall = front(&wall);
+    let t = t
+        .lazy()
+        .with_columns([
+            Series::new("pareto_steps".into(), on_steps).lit(),
+            Series::new("pareto_wall".into(), on_wall).lit(),
+        ])
+        .collect()?;
+    let mut md = format!(
+        "## Speed against accuracy\n\nError of the peak pressure against the reference case \
+         `{ref_id}` ({ref_p:.3} MPa: finest mesh, least mass scaling, smallest time-step \
+         factor), against the cost. Sorted by element-steps; \"front\" marks the Pareto-optimal \
+         cases (no other case is both cheaper and more accurate).\n\n"
+    );
+    let mut cols: Vec<(&str, &str, Fmt)> = vec![("id", "case", Fmt::Code)];
+    let short = study.short_names();
+    for (key, name) in &short {
+        cols.push((key.as_str(), name.as_str(), Fmt::Text));
+    }
+    cols.extend([
+        ("status", "status", Fmt::Text),
+        ("p_peak_mpa", "peak p (MPa)", Fmt::Fixed(3)),
+        ("error_pct", "error (%)", Fmt::Fixed(2)),
+        ("element_steps", "element-steps", Fmt::Sci(2)),
+        ("pareto_steps", "front (steps)", Fmt::Flag),
+        ("wall_s", "wall (s)", Fmt::Fixed(2)),
+        ("pareto_wall", "front (wall)", Fmt::Flag),
+    ]);
+    md.push_str(&markdown_table(&t, &cols)?);
+    md.push('\n');
+    let svg = render(&t, &format!("{}: error against cost", study.name))?;
+    Ok(Section {
+        markdown: md,
+        svg: Some(("speed_accuracy.svg".into(), svg)),
+        values: vec![("speed_accuracy.reference".to_string(), ref_p)],
+    })
 }
 
 #[cfg(test)]

@@ -1,13 +1,19 @@
 //! Mesh convergence: the quantity against the fine element size h, and its difference from the
-//! extrapolated value on log–log axes with the observed order.
+//! extrapolated value on log–log axes with the observed order (Richardson extrapolation from the
+//! three finest meshes).
 
-use super::{
-    LABEL, LOG_LABELS, SIZE, TITLE, err, legend, log_range, log_tick, rgb, tick, zero_range,
+use super::plot::{
+    LABEL, LOG_LABELS, SIZE, TITLE, err, legend, light_grid, log_log_mesh, log_range, log_tick,
+    rgb, tick, zero_range,
 };
+use super::{Context, Section, abs};
+use crate::markdown::{Fmt, markdown_table};
+use crate::reference;
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
 use polars::prelude::*;
+use std::fmt::Write as _;
 
 /// `table` has `h_m`, `p_peak_mpa` and `error_mpa` (|p − p_extrapolated|, or |p − p_finest|);
 /// `order` is the observed order (drawn as a slope through the finest point).
@@ -45,7 +51,7 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                 .map_err(err)?;
             chart
                 .configure_mesh()
-                .light_line_style(super::light_grid())
+                .light_line_style(light_grid())
                 .x_desc("fine element size h (m)")
                 .y_desc("peak pressure (MPa)")
                 .label_style(LABEL)
@@ -73,7 +79,7 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
                 .y_label_area_size(70)
                 .build_cartesian_2d((hx0..hx1).log_scale(), (y0..y1).log_scale())
                 .map_err(err)?;
-            super::log_log_mesh(
+            log_log_mesh(
                 &mut chart,
                 "fine element size h (m)",
                 "|p − p_extrapolated| (MPa)",
@@ -110,4 +116,96 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The section: the table coarse to fine with each mesh's difference from the extrapolation, the
+/// observed order, and the figure. Exports `convergence.order` and `convergence.extrapolated`
+/// (MPa) when an order is observed, and `convergence.reference` (MPa: the extrapolated or the
+/// finest value the differences are taken from).
+pub(super) fn section(cx: &Context) -> Result<Section> {
+    let (study, df) = (cx.study, cx.df);
+    let t = df
+        .clone()
+        .lazy()
+        .filter(col("p_peak_mpa").is_not_null())
+        .sort(
+            ["h_m"],
+            SortMultipleOptions::default().with_order_descending(true),
+        )
+        .collect()?;
+    let h = f64s(&t, "h_m")?;
+    let p = f64s(&t, "p_peak_mpa")?;
+    let n = h.len();
+    let mut md = String::from(
+        "## Mesh convergence\n\nThe peak pressure against the fine element size `h = b / \
+         density`, coarse to fine. The observed order comes from the three finest meshes; the \
+         difference is taken from their Richardson extrapolation (or from the finest mesh when \
+         no order can be observed).\n\n",
+    );
+    let (order, reference_value) = if n >= 3 {
+        let hh = [h[n - 3], h[n - 2], h[n - 1]];
+        let ff = [p[n - 3], p[n - 2], p[n - 1]];
+        match reference::observed_order(hh, ff) {
+            Some(q) => (
+                Some(q),
+                reference::richardson(ff[1], ff[2], hh[1] / hh[2], q),
+            ),
+            None => (None, ff[2]),
+        }
+    } else {
+        (None, p.last().copied().unwrap_or(f64::NAN))
+    };
+    let t = t
+        .lazy()
+        .with_columns([
+            abs(col("p_peak_mpa") - lit(reference_value)).alias("error_mpa"),
+            (abs(col("p_peak_mpa") - lit(reference_value)) / lit(reference_value.abs())
+                * lit(100.0))
+            .alias("error_pct"),
+        ])
+        .collect()?;
+    let mut cols: Vec<(&str, &str, Fmt)> = vec![("id", "case", Fmt::Code)];
+    let short = study.short_names();
+    for (key, name) in &short {
+        cols.push((key.as_str(), name.as_str(), Fmt::Text));
+    }
+    cols.extend([
+        ("h_m", "h (m)", Fmt::Fixed(4)),
+        ("elements", "elements", Fmt::Int),
+        ("p_peak_mpa", "peak p (MPa)", Fmt::Fixed(3)),
+        ("error_mpa", "difference (MPa)", Fmt::Fixed(3)),
+        ("error_pct", "difference (%)", Fmt::Fixed(2)),
+    ]);
+    md.push_str(&markdown_table(&t, &cols)?);
+    match order {
+        Some(q) => {
+            let _ = writeln!(
+                md,
+                "\nObserved order from the three finest meshes: **{q:.2}**; extrapolated peak \
+                 pressure {reference_value:.3} MPa.\n"
+            );
+        }
+        None => {
+            let _ = writeln!(
+                md,
+                "\nNo observed order: fewer than three meshes, or the differences of the three \
+                 finest change sign (no monotone convergence).\n"
+            );
+        }
+    }
+    let svg = render(
+        &t,
+        order,
+        &format!("{}: peak pressure against element size", study.name),
+    )?;
+    let mut values = vec![("convergence.reference".to_string(), reference_value)];
+    if let Some(q) = order {
+        values.push(("convergence.order".to_string(), q));
+        values.push(("convergence.extrapolated".to_string(), reference_value));
+    }
+    Ok(Section {
+        markdown: md,
+        svg: Some(("convergence.svg".into(), svg)),
+        values,
+    })
 }

@@ -1,16 +1,6 @@
-//! Report figures with plotters, one module per figure kind. Each figure is a function from polars
-//! data (or frames) to an SVG string; errors are returned, never unwrapped.
-//!
-//! plotters without default features estimates text widths, so every label area has an explicit
-//! size.
-
-pub mod convergence;
-pub mod fragments;
-pub mod pressure_area;
-pub mod pressure_time;
-pub mod speed_accuracy;
-pub mod stability;
-pub mod trend;
+//! Plotting helpers shared by the figures: sizes and fonts, the legend, the log–log mesh, ranges,
+//! tick labels, colours. plotters without default features estimates text widths, so every label
+//! area has an explicit size.
 
 use plotters::prelude::*;
 

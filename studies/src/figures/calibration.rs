@@ -13,8 +13,8 @@
 //! predicts at x*. The calibrated preset is then checked by the `size-effect` study, which runs
 //! it unchanged at all three widths.
 
-use crate::plots;
-use crate::reference::PAPER;
+use super::{Context, Section, require_axis, short_name, trend};
+use crate::reference::{PAPER, paper_table};
 use crate::results::{f64s, strings};
 use crate::study::StudyDef;
 use anyhow::{Result, bail};
@@ -75,13 +75,22 @@ pub fn best_x(fits: &[WidthFit]) -> Option<f64> {
     (sbb > 0.0).then(|| fits.iter().map(|f| f.b * (f.paper.ln() - f.a)).sum::<f64>() / sbb)
 }
 
+/// The study-file entry names the calibrated axis; the study must vary the indenter width too.
+pub(super) fn check(study: &StudyDef, x: &str) -> Result<(), String> {
+    require_axis(study, x)?;
+    require_axis(study, "indenter.width")
+}
+
 /// The calibration section and its figure (each width's peak against x with the paper's value).
-pub fn section(
-    study: &StudyDef,
-    df: &DataFrame,
-    x: &str,
-) -> Result<(String, Option<(String, String)>)> {
-    let paper = crate::report::paper_table()?;
+///
+/// Exports `calibration.best` (x*), and per width `w` (as written in the table, e.g. `1`, `0.6`)
+/// `calibration.b[width=w]` (the sensitivity), `calibration.fit[width=w]` (the fitted peak at x*,
+/// MPa) and `calibration.fit_error_pct[width=w]`; per value `v` of x
+/// `calibration.rms[x=v]` (the RMS log error of the widths together).
+pub(super) fn section(cx: &Context, x: &str) -> Result<Section> {
+    let (study, df) = (cx.study, cx.df);
+    let mut values: Vec<(String, f64)> = Vec::new();
+    let paper = paper_table()?;
     // One row per (x, width): the mean peak, with the error against the paper.
     let cells = df
         .clone()
@@ -153,7 +162,9 @@ pub fn section(
             }
         }
         let rms = if sq.len() == widths.len() {
-            format!("{:.3}", (sq.iter().sum::<f64>() / sq.len() as f64).sqrt())
+            let rms = (sq.iter().sum::<f64>() / sq.len() as f64).sqrt();
+            values.push((format!("calibration.rms[x={xv}]"), rms));
+            format!("{rms:.3}")
         } else {
             "–".into()
         };
@@ -182,6 +193,7 @@ pub fn section(
          trend):\n\n| B (m) | points | a | b = d ln p/dx | residual |\n|---:|---:|---:|---:|---:|\n",
     );
     for f in &fits {
+        values.push((format!("calibration.b[width={}]", f.width), f.b));
         let _ = writeln!(
             md,
             "| {} | {} | {:.4} | {:.4} | {:.3} |",
@@ -190,6 +202,7 @@ pub fn section(
     }
     match best_x(&fits) {
         Some(xb) if fits.len() == widths.len() => {
+            values.push(("calibration.best".to_string(), xb));
             let inside =
                 xs.first().is_some_and(|lo| xb >= *lo) && xs.last().is_some_and(|hi| xb <= *hi);
             let _ = writeln!(
@@ -206,6 +219,11 @@ pub fn section(
             );
             for f in &fits {
                 let p = f.at(xb);
+                values.push((format!("calibration.fit[width={}]", f.width), p));
+                values.push((
+                    format!("calibration.fit_error_pct[width={}]", f.width),
+                    (p / f.paper - 1.0) * 100.0,
+                ));
                 let _ = writeln!(
                     md,
                     "| {} | {:.1} | {:.2} | {:+.1}% |",
@@ -227,20 +245,20 @@ pub fn section(
         _ => md.push_str("\nNo fit: fewer than two values of the parameter with peaks.\n\n"),
     }
     // Each width's model line and the paper's value share a colour; the paper's is thin.
-    let mut lines: Vec<plots::trend::Line> = Vec::new();
+    let mut lines: Vec<trend::Line> = Vec::new();
     for (c, (w, p)) in widths.iter().enumerate() {
         let pts: Vec<(f64, f64)> = (0..cells.height())
             .filter(|&k| cw[k] == *w && cp[k].is_finite())
             .map(|k| (cx[k], cp[k]))
             .collect();
-        lines.push(plots::trend::Line {
+        lines.push(trend::Line {
             label: format!("model B = {w} m"),
             points: pts,
             colour: c,
             reference: false,
         });
         if let (Some(lo), Some(hi)) = (xs.first(), xs.last()) {
-            lines.push(plots::trend::Line {
+            lines.push(trend::Line {
                 label: format!("paper B = {w} m: {p} MPa"),
                 points: vec![(*lo, *p), (*hi, *p)],
                 colour: c,
@@ -248,12 +266,8 @@ pub fn section(
             });
         }
     }
-    let name = study
-        .short_names()
-        .into_iter()
-        .find(|(k, _)| k == x)
-        .map_or(x.to_string(), |(_, s)| s);
-    let svg = plots::trend::render_lines(
+    let name = short_name(study, x);
+    let svg = trend::render_lines(
         &lines,
         x,
         "peak pressure (MPa)",
@@ -261,7 +275,11 @@ pub fn section(
         &format!("{}: peak pressure against {name}", study.name),
         plotters::prelude::SeriesLabelPosition::MiddleRight,
     )?;
-    Ok((md, Some(("calibration.svg".into(), svg))))
+    Ok(Section {
+        markdown: md,
+        svg: Some(("calibration.svg".into(), svg)),
+        values,
+    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,280 @@
+//! The folder of one case, and the cache: the one place that knows its files.
+//!
+//! A case folder holds `case.toml` (the resolved scene), `history.csv`, `summary.json` and
+//! `frames/`: `frame_T.svg` (fragments coloured), `frame_T_stress.svg` (von Mises stress),
+//! `frame_T.vtu` (ParaView) and, for studies, `frame_T.json` (the [`Frame`] itself, read back
+//! for report figures). Every file is written atomically (a temporary file, then a rename), and
+//! `summary.json` last: it holds the case's content hash, so a case is cached exactly when its
+//! `summary.json` exists with the current hash and the frames asked for exist
+//! ([`CaseDir::cached`]). A study killed part way therefore loses no finished case.
+
+use crate::frames::{self, SvgOptions};
+use crate::study::CaseSpec;
+use anyhow::{Context, Result};
+use polars::prelude::{DataFrame, DataType};
+use serde::{Deserialize, Serialize};
+use solver::observer::{Frame, HistoryRow};
+use solver::simulation::{Counters, Peak};
+use solver::{Outcome, Scene, Status};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Which study case a summary belongs to (absent for `indent run`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaseMeta {
+    /// The study's name.
+    pub study: String,
+    /// The case id.
+    pub id: String,
+    /// The case's content hash (the cache key).
+    pub hash: String,
+}
+
+/// What `summary.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The study case, if run by a study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<CaseMeta>,
+    /// How the run ended.
+    pub status: Status,
+    /// Why it stopped early.
+    pub reason: Option<String>,
+    /// Peak average contact pressure.
+    pub peak: Peak,
+    /// Work and timing counters.
+    pub counters: Counters,
+    /// The last history row (the state at the end of the run).
+    #[serde(default)]
+    pub last: HistoryRow,
+    /// The solver version that produced it (crate version and source fingerprint).
+    pub solver_version: String,
+}
+
+impl Summary {
+    /// The summary of an outcome, for the study case `case` (if any).
+    pub fn of(outcome: &Outcome, case: Option<CaseMeta>) -> Self {
+        Self {
+            case,
+            status: outcome.status,
+            reason: outcome.reason.clone(),
+            peak: outcome.peak,
+            counters: outcome.counters,
+            last: outcome.history.last().copied().unwrap_or_default(),
+            solver_version: crate::study::SOLVER_VERSION.to_string(),
+        }
+    }
+}
+
+/// The history as CSV (one header line, full precision). The columns are the fields of
+/// [`HistoryRow`] in declaration order, read through serde, so fields the solver adds appear
+/// without a change here.
+pub fn history_csv(rows: &[HistoryRow]) -> String {
+    let tables: Vec<toml::Table> = rows
+        .iter()
+        .filter_map(|r| toml::Table::try_from(r).ok())
+        .collect();
+    let Some(first) = tables.first() else {
+        return String::from("time\n");
+    };
+    let keys: Vec<&String> = first.keys().collect();
+    let mut s = keys
+        .iter()
+        .map(|k| k.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    s.push('\n');
+    for t in &tables {
+        let line: Vec<String> = keys
+            .iter()
+            .map(|k| match t.get(k.as_str()) {
+                Some(toml::Value::Float(f)) => format!("{f}"),
+                Some(toml::Value::Integer(i)) => i.to_string(),
+                Some(v) => v.to_string(),
+                None => String::new(),
+            })
+            .collect();
+        let _ = writeln!(s, "{}", line.join(","));
+    }
+    s
+}
+
+/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+/// The folder of one case.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CaseDir {
+    path: PathBuf,
+}
+
+impl CaseDir {
+    /// The case folder at `path` (`indent run --out`).
+    pub fn new(path: impl Into<PathBuf>) -> Self {
+        Self { path: path.into() }
+    }
+
+    /// The folder of a study case: `out/cases/<id>`.
+    pub fn of(out: &Path, spec: &CaseSpec) -> Self {
+        Self::new(out.join("cases").join(&spec.id))
+    }
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn frames_dir(&self) -> PathBuf {
+        self.path.join("frames")
+    }
+
+    /// Creates the folder and writes `case.toml`, the resolved scene.
+    pub fn write_scene(&self, scene: &Scene) -> Result<()> {
+        std::fs::create_dir_all(&self.path)
+            .with_context(|| format!("creating {}", self.path.display()))?;
+        let resolved = toml::to_string_pretty(scene).context("serialising the scene")?;
+        write_atomic(&self.path.join("case.toml"), resolved.as_bytes())
+    }
+
+    /// Removes what a rerun rewrites, so that a stale summary or frame cannot survive a rerun
+    /// that stops part way.
+    pub fn clear_results(&self) {
+        let _ = std::fs::remove_file(self.path.join("summary.json"));
+        let _ = std::fs::remove_dir_all(self.frames_dir());
+    }
+
+    /// Writes one frame as `frames/<stem>.svg` (fragments), `<stem>_stress.svg` (von Mises),
+    /// `<stem>.vtu` and, if `json`, `<stem>.json`, zoomed on a few indenter half-widths `b` around
+    /// the punch. Returns the files written.
+    pub fn write_frame(
+        &self,
+        frame: &Frame,
+        stem: &str,
+        b: f64,
+        json: bool,
+    ) -> Result<Vec<PathBuf>> {
+        let dir = self.frames_dir();
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let top = frame
+            .polygons
+            .iter()
+            .flatten()
+            .map(|p| p.y)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let opts = SvgOptions {
+            viewport: Some([-6.0 * b, top - 6.0 * b, 6.0 * b, top + 1.0 * b]),
+            mirror: true,
+            title: Some(format!("t = {:.4} s", frame.time)),
+            ..SvgOptions::default()
+        };
+        let svg = dir.join(format!("{stem}.svg"));
+        write_atomic(&svg, frames::svg(frame, &opts).as_bytes())?;
+        let stress_opts = SvgOptions {
+            colouring: frames::Colouring::StressVonMises,
+            ..opts
+        };
+        let stress = dir.join(format!("{stem}_stress.svg"));
+        write_atomic(&stress, frames::svg(frame, &stress_opts).as_bytes())?;
+        let vtu = dir.join(format!("{stem}.vtu"));
+        write_atomic(&vtu, frames::vtu(frame).as_bytes())?;
+        let mut written = vec![svg, stress, vtu];
+        if json {
+            let path = dir.join(format!("{stem}.json"));
+            let text = serde_json::to_string(frame).context("frame as JSON")?;
+            write_atomic(&path, text.as_bytes())?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+
+    /// Writes `history.csv`.
+    pub fn write_history(&self, rows: &[HistoryRow]) -> Result<()> {
+        write_atomic(&self.path.join("history.csv"), history_csv(rows).as_bytes())
+    }
+
+    /// Writes `summary.json` (last: its presence marks a finished case).
+    pub fn write_summary(&self, summary: &Summary) -> Result<()> {
+        let text = serde_json::to_string_pretty(summary).context("summary")?;
+        write_atomic(&self.path.join("summary.json"), text.as_bytes())
+    }
+
+    /// `summary.json`, if it exists and parses.
+    pub fn read_summary(&self) -> Option<Summary> {
+        let text = std::fs::read_to_string(self.path.join("summary.json")).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    /// The cached summary of `spec`, if the folder holds a complete run of it: `summary.json`
+    /// with its hash, `history.csv`, at least `frames` frames, and the final frame if
+    /// `final_frame` (unless the case diverged, which takes none).
+    pub fn cached(&self, spec: &CaseSpec, frames: usize, final_frame: bool) -> Option<Summary> {
+        let summary = self.read_summary()?;
+        if summary.case.as_ref()?.hash != spec.hash || !self.path.join("history.csv").is_file() {
+            return None;
+        }
+        let json = self.frame_files("json");
+        let has_final = json
+            .iter()
+            .any(|p| p.file_stem().is_some_and(|s| s == "frame_final"));
+        let final_missing = final_frame && summary.status != Status::Diverged && !has_final;
+        if json.len() < frames || final_missing {
+            return None;
+        }
+        Some(summary)
+    }
+
+    /// `history.csv` as a table with every column as f64 (CSV inference would read a column of
+    /// zeros as integers in one case and as floats in another); `None` if there is none.
+    pub fn read_history(&self) -> Result<Option<DataFrame>> {
+        let path = self.path.join("history.csv");
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let df = crate::results::read_csv(&path)?;
+        let cols = df
+            .columns()
+            .iter()
+            .map(|c| c.cast(&DataType::Float64))
+            .collect::<Result<Vec<_>, _>>()
+            .with_context(|| format!("{}: non-numeric history", path.display()))?;
+        Ok(Some(DataFrame::new_infer_height(cols)?))
+    }
+
+    /// Frame files with this extension, sorted by name (= by time; `frame_final` last).
+    pub fn frame_files(&self, ext: &str) -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(self.frames_dir())
+            .map(|rd| {
+                rd.flatten()
+                    .map(|e| e.path())
+                    .filter(|p| {
+                        p.extension().is_some_and(|e| e == ext)
+                            && p.file_name()
+                                .is_some_and(|n| n.to_string_lossy().starts_with("frame_"))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    /// The last frame taken (from its JSON), if any.
+    pub fn last_frame(&self) -> Result<Option<Frame>> {
+        let Some(last) = self.frame_files("json").pop() else {
+            return Ok(None);
+        };
+        let text = std::fs::read_to_string(&last)
+            .with_context(|| format!("reading {}", last.display()))?;
+        let frame =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", last.display()))?;
+        Ok(Some(frame))
+    }
+}
