@@ -1,7 +1,7 @@
 //! `indent`: command-line entry point of the study harness.
 
 use anyhow::Context;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,77 +38,89 @@ enum Command {
     ///   indent study size-effect --set mesh.density=4 --set run.end_time=0.05
     ///   indent study my-study.toml --out out/my-study --frames
     #[command(verbatim_doc_comment)]
-    Study {
-        /// Built-in study name (see `indent list`) or a study file (*.toml).
-        study: String,
-        /// Folder for the case data (default: out/<study name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Folder for the report (default: reports/<name> for a built-in run as defined, else
-        /// OUT/report).
-        #[arg(long)]
-        report: Option<PathBuf>,
-        /// Cases run at once (default: the number of cores).
-        #[arg(long, short)]
-        jobs: Option<usize>,
-        /// Recompute cached cases too.
-        #[arg(long)]
-        force: bool,
-        /// Take frames (SVG, VTU) in every case: at the scene's run.frames, or at half and the
-        /// full end time.
-        #[arg(long)]
-        frames: bool,
-        /// Change the base scene of every case, e.g. --set mesh.density=4 (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// No progress output; only the report's path.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Study(StudyArgs),
     /// List the built-in studies (with what each covers) and the scene presets.
     ///
     /// Example: indent list
-    List,
+    List(ListArgs),
     /// Run one indentation case and write history.csv, summary.json, case.toml and frames.
     ///
     /// Examples:
     ///   indent run --preset paper-b1.0 --end-time 0.05
     ///   indent run my-scene.toml --out out/my-scene --frames 0.1,0.2,0.3
     #[command(verbatim_doc_comment)]
-    Run {
-        /// Scene file (TOML; every key optional, defaults are the paper's parameters).
-        scene: Option<PathBuf>,
-        /// Start from a preset instead of a file (paper-b1.0, paper-b0.6, paper-b0.2).
-        #[arg(long, conflicts_with = "scene")]
-        preset: Option<String>,
-        /// Output folder (default: out/<scene or preset name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override the end time, s.
-        #[arg(long)]
-        end_time: Option<f64>,
-        /// Override the mesh density (elements across the indenter half-width).
-        #[arg(long)]
-        density: Option<f64>,
-        /// Frame times, s (comma separated).
-        #[arg(long, value_delimiter = ',')]
-        frames: Option<Vec<f64>>,
-        /// No progress output.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(RunArgs),
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run_case(
-    scene: Option<PathBuf>,
-    preset: Option<String>,
+/// The arguments of `indent study`.
+#[derive(Args)]
+struct StudyArgs {
+    /// Built-in study name (see `indent list`) or a study file (*.toml).
+    study: String,
+    /// Folder for the case data (default: out/<study name>).
+    #[arg(long)]
     out: Option<PathBuf>,
-    end_time: Option<f64>,
-    density: Option<f64>,
-    frames: Option<Vec<f64>>,
+    /// Folder for the report (default: reports/<name> for a built-in run as defined, else
+    /// OUT/report).
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Cases run at once (default: the number of cores).
+    #[arg(long, short)]
+    jobs: Option<usize>,
+    /// Recompute cached cases too.
+    #[arg(long)]
+    force: bool,
+    /// Take frames (SVG, VTU) in every case: at the scene's run.frames, or at half and the
+    /// full end time.
+    #[arg(long)]
+    frames: bool,
+    /// Change the base scene of every case, e.g. --set mesh.density=4 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// No progress output; only the report's path.
+    #[arg(long)]
     quiet: bool,
-) -> anyhow::Result<ExitCode> {
+}
+
+/// The arguments of `indent list` (none).
+#[derive(Args)]
+struct ListArgs {}
+
+/// The arguments of `indent run`.
+#[derive(Args)]
+struct RunArgs {
+    /// Scene file (TOML; every key optional, defaults are the paper's parameters).
+    scene: Option<PathBuf>,
+    /// Start from a preset instead of a file (paper-b1.0, paper-b0.6, paper-b0.2).
+    #[arg(long, conflicts_with = "scene")]
+    preset: Option<String>,
+    /// Output folder (default: out/<scene or preset name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override the end time, s.
+    #[arg(long)]
+    end_time: Option<f64>,
+    /// Override the mesh density (elements across the indenter half-width).
+    #[arg(long)]
+    density: Option<f64>,
+    /// Frame times, s (comma separated).
+    #[arg(long, value_delimiter = ',')]
+    frames: Option<Vec<f64>>,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let RunArgs {
+        scene,
+        preset,
+        out,
+        end_time,
+        density,
+        frames,
+        quiet,
+    } = a;
     let (mut sc, name) = match (&scene, &preset) {
         (Some(path), _) => match studies::case::load_scene(path) {
             Ok(s) => (
@@ -154,7 +166,7 @@ fn run_case(
         Some(bar)
     };
     let mut last_line = 0.0;
-    let outcome = studies::case::run_case(&sc, &out, |f| match &bar {
+    let summary = studies::case::run_case(&sc, &out, |f| match &bar {
         Some(b) => b.set_position((f * 1000.0) as u64),
         None if !quiet && f - last_line >= 0.1 => {
             eprintln!("{name}: {:.0}%", 100.0 * f);
@@ -165,39 +177,28 @@ fn run_case(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let c = &outcome.counters;
+    let c = &summary.counters;
     println!(
         "{name}: {:?}{} after {} steps, peak pressure {:.3} MPa at t = {:.4} s ({} elements, {:.1} s wall, {:.2e} element-steps/s)",
-        outcome.status,
-        outcome
+        summary.status,
+        summary
             .reason
             .as_deref()
             .map(|r| format!(" ({r})"))
             .unwrap_or_default(),
         c.steps,
-        outcome.peak.pressure / 1e6,
-        outcome.peak.time,
+        summary.peak.pressure / 1e6,
+        summary.peak.time,
         c.elements_start,
         c.wall_seconds,
         c.element_steps_per_second
     );
     println!("results in {}", out.display());
-    Ok(if outcome.status == solver::Status::Diverged {
+    Ok(if summary.status == solver::Status::Diverged {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
     })
-}
-
-struct StudyArgs {
-    study: String,
-    out: Option<PathBuf>,
-    report: Option<PathBuf>,
-    jobs: Option<usize>,
-    force: bool,
-    frames: bool,
-    set: Vec<String>,
-    quiet: bool,
 }
 
 fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
@@ -352,7 +353,7 @@ fn main() -> ExitCode {
 
 fn run() -> anyhow::Result<ExitCode> {
     match Cli::parse().command {
-        Command::List => {
+        Command::List(ListArgs {}) => {
             println!("built-in studies (indent study NAME, or cargo study NAME):");
             for b in studies::builtin::BUILTIN {
                 let description = studies::builtin::load(b.name)
@@ -370,33 +371,7 @@ fn run() -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run {
-            scene,
-            preset,
-            out,
-            end_time,
-            density,
-            frames,
-            quiet,
-        } => run_case(scene, preset, out, end_time, density, frames, quiet),
-        Command::Study {
-            study,
-            out,
-            report,
-            jobs,
-            force,
-            frames,
-            set,
-            quiet,
-        } => run_study(StudyArgs {
-            study,
-            out,
-            report,
-            jobs,
-            force,
-            frames,
-            set,
-            quiet,
-        }),
+        Command::Run(args) => run_case(args),
+        Command::Study(args) => run_study(args),
     }
 }
