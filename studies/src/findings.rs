@@ -13,13 +13,14 @@
 //!     row. It is an error unless exactly one row matches.
 //!   - `min(...)`, `max(...)`, `mean(...)`, `sum(...)`, `count(...)` of `COLUMN[SELECTOR]` over
 //!     every matching row (nulls left out), e.g. `max(bonds_broken[density=4|8|16])`,
-//!     `count(id[status=diverged])`; `abs(EXPR)`.
+//!     `count(id[status=diverged])`; `min(EXPR, EXPR, ...)` and `max(...)` of several
+//!     expressions; `abs(EXPR)`, `exp(EXPR)`, `ln(EXPR)`.
 //!   - named values that the report's figure sections export, e.g. `convergence.order`,
 //!     `pressure_area.exponent`, `calibration.best`, `calibration.b[width=0.6]` (see each module of
 //!     [`crate::figures`]).
 //! * `FORMAT` is `.N` (N decimals), `+.N` (always signed), `.Ne` (scientific) or nothing (an
 //!   integer if the value is one, else the shortest form). Negative numbers are written with a
-//!   minus sign (−), as the prose does.
+//!   minus sign (−), as the prose does, and with `-` inside a code span.
 //!
 //! An unknown column, value or name, a selector that matches no row or several, or bad syntax is
 //! a [`FindingsError`] naming the study and the placeholder.
@@ -93,10 +94,14 @@ pub fn render(
         let inner = &tail[1..end];
         let (expr, format) = split_format(inner);
         let eval = Eval { study, df, values };
-        let v = eval
+        let mut v = eval
             .expression(expr)
             .map_err(|m| error(inner, m))
             .and_then(|v| format_value(v, format).map_err(|m| error(inner, m)))?;
+        // Inside a code span (`p ∝ A^-0.39`) the minus is ASCII, as code is written.
+        if out.matches('`').count() % 2 == 1 {
+            v = v.replace('−', "-");
+        }
         out.push_str(&v);
         rest = &tail[end + 1..];
     }
@@ -320,18 +325,40 @@ impl Eval<'_> {
                     return Err(format!("unexpected `{}`", &c.s[c.at..]));
                 }
                 if selector.is_none() && c.eat('(') {
-                    let v = if name == "abs" {
-                        self.sum(c)?.abs()
-                    } else {
-                        let (column, selector) = c.reference();
-                        self.aggregate(name, column, selector)?
-                    };
+                    let v = self.call(name, c)?;
                     c.expect(')')?;
                     return Ok(v);
                 }
                 self.value(name, selector)
             }
             None => Err("expected a value".into()),
+        }
+    }
+
+    /// `abs(x)`, `exp(x)`, `ln(x)`; `min`/`max` of several expressions; an aggregate of a column
+    /// over rows (one bare `COLUMN[SELECTOR]` argument).
+    fn call(&self, name: &str, c: &mut Cursor) -> Result<f64, String> {
+        let start = c.at;
+        let (column, selector) = c.reference();
+        if !column.is_empty() && c.peek() == Some(')') && !matches!(name, "abs" | "exp" | "ln") {
+            return self.aggregate(name, column, selector);
+        }
+        c.at = start;
+        let mut args = vec![self.sum(c)?];
+        while c.eat(',') {
+            args.push(self.sum(c)?);
+        }
+        match (name, args.as_slice()) {
+            ("abs", [x]) => Ok(x.abs()),
+            ("exp", [x]) => Ok(x.exp()),
+            ("ln", [x]) => Ok(x.ln()),
+            ("min", [_, ..]) => Ok(args.iter().copied().fold(f64::INFINITY, f64::min)),
+            ("max", [_, ..]) => Ok(args.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+            _ => Err(format!(
+                "unknown function `{name}` with {} arguments: expected abs, exp, ln (one), min, \
+                 max (several expressions, or one column), or mean, sum, count (one column)",
+                args.len()
+            )),
         }
     }
 
@@ -373,11 +400,23 @@ impl Eval<'_> {
     }
 
     fn aggregate(&self, func: &str, column: &str, selector: Option<&str>) -> Result<f64, String> {
+        if func == "count" {
+            // Rows with a value, of any type (`count(id[status=diverged])`).
+            let col = self
+                .column(column)
+                .ok_or_else(|| format!("no column or axis `{column}` in the results"))?;
+            let text = strings(self.df, &col).map_err(|e| format!("{e:#}"))?;
+            let keep = self.selection(selector)?;
+            return Ok(text
+                .iter()
+                .zip(keep)
+                .filter(|(t, k)| *k && !t.is_empty())
+                .count() as f64);
+        }
         let rows = self.rows(column, selector)?;
         let finite = rows.iter().copied().filter(|v| v.is_finite());
         let n = rows.len() as f64;
         let v = match func {
-            "count" => n,
             "sum" => finite.sum(),
             "mean" => finite.sum::<f64>() / n,
             "min" => finite.fold(f64::INFINITY, f64::min),
@@ -388,7 +427,7 @@ impl Eval<'_> {
                 ));
             }
         };
-        if rows.is_empty() && func != "count" {
+        if rows.is_empty() {
             return Err(format!("`{func}({column}[…])` matches no case"));
         }
         Ok(v)
@@ -412,7 +451,18 @@ impl Eval<'_> {
             .column(name)
             .ok_or_else(|| format!("no column or axis `{name}` in the results"))?;
         let values = f64s(self.df, &column).map_err(|e| format!("{e:#}"))?;
-        let mut keep = vec![true; values.len()];
+        let keep = self.selection(selector)?;
+        Ok(values
+            .into_iter()
+            .zip(keep)
+            .filter(|(v, k)| *k && !v.is_nan())
+            .map(|(v, _)| v)
+            .collect())
+    }
+
+    /// The rows `selector` picks.
+    fn selection(&self, selector: Option<&str>) -> Result<Vec<bool>, String> {
+        let mut keep = vec![true; self.df.height()];
         for pair in selector
             .unwrap_or("")
             .split(',')
@@ -431,12 +481,7 @@ impl Eval<'_> {
                 keep[k] &= wanted.iter().any(|w| same(h, w));
             }
         }
-        Ok(values
-            .into_iter()
-            .zip(keep)
-            .filter(|(v, k)| *k && !v.is_nan())
-            .map(|(v, _)| v)
-            .collect())
+        Ok(keep)
     }
 }
 

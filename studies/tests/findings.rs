@@ -1,0 +1,212 @@
+//! The findings of the built-in studies: every number that describes a result is a placeholder
+//! rendered from the results, every placeholder renders from the committed results
+//! (`reports/<study>/results.csv`), and a bad placeholder is an error naming the study and it.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::PathBuf;
+use studies::study::StudyDef;
+
+fn committed_results(name: &str) -> polars::prelude::DataFrame {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../reports")
+        .join(name)
+        .join("results.csv");
+    studies::results::read_csv(&path).unwrap()
+}
+
+fn render(study: &StudyDef) -> Result<String, studies::findings::FindingsError> {
+    let df = committed_results(&study.name);
+    let values = studies::findings::values(study, &df).unwrap();
+    studies::findings::render(study, &df, &values)
+}
+
+/// Every built-in study's findings render from its committed results, with no brace left. With
+/// `INDENT_PRINT_FINDINGS=1` the rendered findings are printed (to compare with the prose).
+#[test]
+fn builtin_findings_render_from_the_committed_results() {
+    for b in studies::builtin::BUILTIN {
+        let study = studies::builtin::load(b.name).unwrap().unwrap();
+        let text = render(&study).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!text.contains(['{', '}']), "{}: {text}", b.name);
+        if std::env::var_os("INDENT_PRINT_FINDINGS").is_some() {
+            println!("===== {}\n{text}\n", b.name);
+        }
+    }
+}
+
+/// The smoke study with these findings.
+fn smoke_with(findings: &str) -> StudyDef {
+    let text = format!(
+        "findings = \"{findings}\"\n{}",
+        studies::builtin::find("smoke").unwrap().text
+    );
+    StudyDef::parse(&text, "smoke.toml", "smoke").unwrap()
+}
+
+/// Placeholders select rows by axis short names (numbers compare as numbers), aggregate, do
+/// arithmetic and format; an unknown column, named value or function, a selector that matches no
+/// case or several, and bad syntax are errors that name the study and the placeholder.
+#[test]
+fn placeholders_render_and_bad_ones_name_study_and_placeholder() {
+    let ok = smoke_with(
+        "{count(id)} cases; {p_peak_mpa[width=1,penalty_factor=50]:.3} MPa; \
+         {max(p_peak_mpa[width=0.6]):.2}; {(1-2)*3:+.1}; {{literal}}; `{-1:.1}`",
+    );
+    let text = render(&ok).unwrap();
+    let df = committed_results("smoke");
+    let p = studies::results::f64s(&df, "p_peak_mpa").unwrap();
+    let want = format!(
+        "4 cases; {:.3} MPa; {:.2}; −3.0; {{literal}}; `-1.0`",
+        p[1],
+        p[2].max(p[3])
+    );
+    assert_eq!(text, want);
+    for (placeholder, says) in [
+        ("nope", "no column or axis `nope`"),
+        ("convergence.order", "no value `convergence.order`"),
+        ("p_peak_mpa[width=9]", "matches no case"),
+        ("p_peak_mpa[width=1.0]", "matches 2 cases"),
+        ("p_peak_mpa[colour=red]", "no column or axis `colour`"),
+        ("median(p_peak_mpa)", "unknown function `median`"),
+        ("p_peak_mpa[width=1,penalty_factor=20]:x", "format `x`"),
+        ("1 +", "expected a value"),
+    ] {
+        let e = render(&smoke_with(&format!("text {{{placeholder}}} text")))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("study `smoke`") && e.contains(&format!("`{{{placeholder}}}`")),
+            "{e}"
+        );
+        assert!(e.contains(says), "{placeholder}: {e}");
+    }
+}
+
+/// Units after which a number is a measured quantity.
+const UNITS: [&str; 6] = ["MPa", "%", "ms", "s", "×", "times"];
+
+/// Inputs every study may quote: the paper's peaks (MPa) and collapse time (s), the model's
+/// L0 = 0.32 m, base strengths T = 0.5 MPa and c = 1.5 MPa (and the 1.5 m fine zone), the 60 m
+/// layer.
+const INPUTS: [f64; 8] = [42.5, 72.0, 110.0, 0.3, 0.32, 0.5, 1.5, 60.0];
+
+/// Numbers a study's findings quote that are neither its results nor its inputs above, with why.
+fn quoted(study: &str) -> &'static [f64] {
+    match study {
+        // The graded mesh's coarse element sizes (m), the rate of a run outside the grid,
+        // c·N_c = 45.2 MPa (from c and φ) and the lock factors asserted in solver/tests/bearing.rs.
+        "calibration" => &[0.4, 0.8, 7.4, 45.2, 2.5, 3.4],
+        // The lock factors asserted in solver/tests/bearing.rs.
+        "speed-accuracy" => &[2.5, 3.4],
+        // The 1% criterion on the peak.
+        "domain" => &[1.0],
+        _ => &[],
+    }
+}
+
+/// Numbers in `text` (`12`, `0.32`, `1e-2`, `1.75e11`), each with the text that follows it.
+fn numbers(text: &str) -> Vec<(f64, String, &str)> {
+    let b = text.as_bytes();
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit()
+            && (i == 0
+                || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.' || b[i - 1] == b'_'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
+            i += 1;
+            while i < b.len() && b[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+        if i + 1 < b.len() && b[i] == b'e' {
+            let mut j = i + 1;
+            if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
+                j += 1;
+            }
+            if j < b.len() && b[j].is_ascii_digit() {
+                i = j;
+                while i < b.len() && b[i].is_ascii_digit() {
+                    i += 1;
+                }
+            }
+        }
+        let token = &text[start..i];
+        found.push((token.parse().unwrap(), token.to_string(), &text[i..]));
+    }
+    found
+}
+
+/// What a number is followed by marks it as a measured quantity: a decimal, or a unit.
+fn is_quantity(token: &str, after: &str) -> bool {
+    let after = after.trim_start_matches(' ');
+    token.contains(['.', 'e'])
+        || UNITS.iter().any(|u| {
+            after.starts_with(u)
+                && !after[u.len()..]
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_alphanumeric())
+        })
+}
+
+/// The findings of every built-in study contain no literal result: once the placeholders are
+/// removed, every decimal number and every number with a unit (MPa, %, s, ms, ×, times) is an
+/// axis value, a number of the study's description or inline scene, one of the inputs above or
+/// one quoted number listed for the study.
+#[test]
+fn builtin_findings_have_no_literal_result_numbers() {
+    let mut bad = Vec::new();
+    for b in studies::builtin::BUILTIN {
+        let study = studies::builtin::load(b.name).unwrap().unwrap();
+        let mut text = study.findings.clone();
+        for p in studies::findings::placeholders(&study.findings) {
+            text = text.replacen(&format!("{{{p}}}"), " ", 1);
+        }
+        let mut allowed: Vec<f64> = INPUTS.to_vec();
+        allowed.extend(quoted(b.name));
+        for axis in study.axes() {
+            for v in &axis.values {
+                allowed.extend(numbers(&v.to_string()).iter().map(|n| n.0));
+            }
+        }
+        allowed.extend(numbers(&study.description).iter().map(|n| n.0));
+        for k in &study.scene_keys {
+            allowed.extend(numbers(k).iter().map(|n| n.0));
+        }
+        for (value, token, after) in numbers(&text) {
+            let known = allowed
+                .iter()
+                .any(|a| (a - value).abs() <= 1e-9 * a.abs().max(1.0));
+            if is_quantity(&token, after) && !known {
+                let context: String = after.chars().take(20).collect();
+                bad.push(format!("{}: `{token}{context}`", b.name));
+            }
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "literal numbers in findings (make them placeholders):\n{}",
+        bad.join("\n")
+    );
+}
+
+/// The check catches a literal result and passes a placeholder.
+#[test]
+fn the_literal_number_check_catches_a_typed_result() {
+    let n = numbers("peak 8.36 MPa at 0.105 s, 36 of 40, −45% and 1e-2 /s");
+    let flagged: Vec<&str> = n
+        .iter()
+        .filter(|(_, t, a)| is_quantity(t, a))
+        .map(|(_, t, _)| t.as_str())
+        .collect();
+    assert_eq!(flagged, ["8.36", "0.105", "45", "1e-2"]);
+}
