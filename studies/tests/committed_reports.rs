@@ -1,0 +1,79 @@
+//! The committed reports (`reports/<study>/`) are what the report code renders from their own
+//! `results.csv`: every section of `summary.md` before the findings, except the two drawn from
+//! case files (pressure–time curves from the histories, fragmentation frames), and every SVG
+//! except those two. This keeps the reports and the report code in step without running a case.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::PathBuf;
+use studies::runner::StudyRun;
+
+/// Sections drawn from case files, which a results table alone cannot render.
+const FROM_CASE_FILES: [&str; 2] = ["Pressure against time", "Fragmentation frames"];
+
+/// `## ` sections of a summary, as (heading, text), up to the findings.
+fn sections(md: &str) -> Vec<(String, String)> {
+    let body = md.split("\n## Findings").next().unwrap_or(md);
+    body.split("\n## ")
+        .map(|s| {
+            let (head, rest) = s.split_once('\n').unwrap_or((s, ""));
+            (head.trim_start_matches("# ").to_string(), rest.to_string())
+        })
+        .filter(|(h, _)| !FROM_CASE_FILES.contains(&h.as_str()))
+        .collect()
+}
+
+#[test]
+fn committed_reports_render_the_same_from_their_results() {
+    for b in studies::builtin::BUILTIN {
+        let study = studies::builtin::load(b.name).unwrap().unwrap();
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../reports")
+            .join(b.name);
+        let df = studies::results::read_csv(&dir.join("results.csv")).unwrap();
+        let run = StudyRun {
+            results: Vec::new(),
+            computed: 0,
+            cached: 0,
+            wall_seconds: 0.0,
+        };
+        let empty = polars::prelude::DataFrame::empty();
+        let command = format!("cargo study {}", b.name);
+        let (md, svgs) = studies::report::render(&study, &run, &df, &empty, &command).unwrap();
+        let committed = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+        // The solver fingerprint is the solver's, not the report code's.
+        let unfingerprinted = |s: &str| {
+            s.lines()
+                .map(|l| {
+                    if l.starts_with("| solver |") {
+                        "| solver |"
+                    } else {
+                        l
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        let (ours, theirs) = (sections(&md), sections(&committed));
+        assert_eq!(
+            ours.iter().map(|s| &s.0).collect::<Vec<_>>(),
+            theirs.iter().map(|s| &s.0).collect::<Vec<_>>(),
+            "{}: sections",
+            b.name
+        );
+        for ((head, a), (_, c)) in ours.iter().zip(&theirs) {
+            assert_eq!(
+                unfingerprinted(a),
+                unfingerprinted(c),
+                "{}: section `{head}`",
+                b.name
+            );
+        }
+        for (name, svg) in &svgs {
+            if name == "pressure_time.svg" || name == "frames.svg" {
+                continue;
+            }
+            let committed = std::fs::read_to_string(dir.join(name)).unwrap();
+            assert!(*svg == committed, "{}: {name} differs", b.name);
+        }
+    }
+}
