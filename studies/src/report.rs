@@ -168,7 +168,7 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
         md,
         "| compute | {steps:.3e} element-steps, {wall:.1} s summed over cases |"
     );
-    let _ = writeln!(md, "| solver | `{}` |", crate::study::SOLVER_VERSION);
+    let _ = writeln!(md, "| solver | `{}` |", crate::case_dir::SOLVER_VERSION);
     let _ = writeln!(md, "| reproduce | `{command}` |");
     let _ = writeln!(md, "\n## Results\n");
     let short = study.short_names();

@@ -5,6 +5,8 @@
 //! ```toml
 //! description = "The paper's three indenter widths"
 //! findings = "What the results show (Markdown, optional): the report's last section."
+//! # ...with its numbers as placeholders rendered from the results, e.g.
+//! # "B = 0.6 m peaks at {p_peak_mpa[width=0.6]:.2} MPa" (see crate::findings)
 //! preset = "paper-b1.0"            # base scene (optional; default: the default scene)
 //!
 //! [scene]                          # inline changes to the base scene: any scene key
@@ -31,20 +33,12 @@
 //! later. A value that is a table replaces the whole sub-table (that is how tagged enums such as
 //! `numerics.damping = { kind = "local", alpha = 0.8 }` are switched).
 
-use crate::hash;
+pub use crate::case_dir::{SOLVER_VERSION, canonical, case_hash};
 use serde::{Deserialize, Serialize};
 use solver::Scene;
 use solver::scene::InvalidField;
 use std::path::Path;
 use toml::{Table, Value};
-
-/// The solver version that case hashes include: the crate version (shared by the workspace) plus
-/// a fingerprint of the solver's source, so that any change to the physics invalidates the cache.
-pub const SOLVER_VERSION: &str = concat!(
-    env!("CARGO_PKG_VERSION"),
-    "+src.",
-    env!("SOLVER_FINGERPRINT")
-);
 
 /// A study file could not be used. Every variant names the file (or origin) and the key.
 #[derive(Debug, thiserror::Error)]
@@ -233,7 +227,8 @@ pub struct CaseSpec {
     pub index: usize,
     /// Stable, filename-safe id built from the varying axes (`width-0.6`).
     pub id: String,
-    /// Content hash: 16 hex digits of FNV-1a over the canonical scene and [`SOLVER_VERSION`].
+    /// Content hash ([`case_hash`]): 16 hex digits of FNV-1a over the canonical scene and
+    /// [`SOLVER_VERSION`]; the cache key of its [`crate::case_dir::CaseDir`].
     pub hash: String,
     /// The validated scene.
     pub scene: Scene,
@@ -489,21 +484,6 @@ impl StudyDef {
         }
         Ok(cases)
     }
-}
-
-/// The canonical text a case hash covers: the resolved scene as TOML (fields in declaration
-/// order, floats in shortest round-trip form) without `run.frames` (frames observe, they do not
-/// change results), then the solver version.
-pub fn canonical(scene: &Scene) -> String {
-    let mut s = scene.clone();
-    s.run.frames.clear();
-    let text = toml::to_string(&s).unwrap_or_else(|e| format!("unserialisable scene: {e}"));
-    format!("{text}\n# solver {SOLVER_VERSION}\n")
-}
-
-/// The content hash of a case: [`hash::fnv1a_hex`] of [`canonical`].
-pub fn case_hash(scene: &Scene) -> String {
-    hash::fnv1a_hex(canonical(scene).as_bytes())
 }
 
 /// A value as it appears in an id: numbers compactly (`1.0`, `0.25`, `1e10`), strings as they
