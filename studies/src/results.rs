@@ -21,12 +21,13 @@ pub const TIMING_COLUMNS: [&str; 2] = ["wall_s", "element_steps_per_s"];
 /// The results table: one row per case in expansion order.
 ///
 /// Columns: `case` (index), `id`, `hash`; one column per axis named by its dotted path (f64 for
-/// numbers, bool, or the value's TOML text); the derived `width_m`, `area_m2` (B × 1 m),
-/// `h_m` (fine element size b/density), `end_time_s`; then the summary: `status`, `reason`,
-/// `p_peak_mpa`, `t_peak_s`, `penetration_peak_m`, `peak_at_end` (the peak lies in the last output
-/// interval: the pressure was still rising when the run ended), `p_end_mpa`, `steps`, `dt_s`, `elements`, `elements_end`, `bonds`,
-/// `bonds_broken`, `fragments`, `balance_error`, `element_steps`, `wall_s`,
-/// `element_steps_per_s`.
+/// numbers, bool, or the value's TOML text); the derived `width_m`, `area_m2` (B × 1 m), `h_m`
+/// (fine element size b/density), `end_time_s`; then the summary: `status` (the text of
+/// [`CaseStatus`]; [`statuses`] reads it back typed), `reason`, `p_peak_mpa`, `t_peak_s`,
+/// `penetration_peak_m`, `peak_at_end` (the peak lies in the last output interval: the pressure
+/// was still rising when the run ended), `p_end_mpa`, `steps`, `dt_s`, `elements`,
+/// `elements_end`, `bonds`, `bonds_broken`, `fragments`, `balance_error`, `element_steps`,
+/// `wall_s`, `element_steps_per_s`.
 pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
     let mut cols: Vec<Column> = Vec::new();
     cols.push(Column::new(
