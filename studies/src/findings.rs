@@ -66,6 +66,28 @@ pub fn render(
     df: &DataFrame,
     values: &[(String, f64)],
 ) -> Result<String, FindingsError> {
+    substitute(study, df, values, false)
+}
+
+/// Checks the findings' placeholders before any case runs: their syntax, formats, functions,
+/// columns and selector keys, and that a named value belongs to a figure of the study. Whether a
+/// selector matches exactly one case, and the value itself, are known only from the results.
+pub fn check(study: &StudyDef) -> Result<(), FindingsError> {
+    let schema = crate::results::table(study, &[]).map_err(|e| FindingsError {
+        study: study.name.clone(),
+        placeholder: String::new(),
+        message: format!("{e:#}"),
+    })?;
+    substitute(study, &schema, &[], true).map(drop)
+}
+
+/// [`render`], or with `dry` only [`check`] (every reference evaluates to 1).
+fn substitute(
+    study: &StudyDef,
+    df: &DataFrame,
+    values: &[(String, f64)],
+    dry: bool,
+) -> Result<String, FindingsError> {
     let text = &study.findings;
     let mut out = String::with_capacity(text.len());
     let mut rest = text.as_str();
@@ -93,9 +115,15 @@ pub fn render(
         };
         let inner = &tail[1..end];
         let (expr, format) = split_format(inner);
-        let eval = Eval { study, df, values };
+        let eval = Eval {
+            study,
+            df,
+            values,
+            dry,
+        };
         let mut v = eval
             .expression(expr)
+            .map(|v| if dry { 1.0 } else { v })
             .map_err(|m| error(inner, m))
             .and_then(|v| format_value(v, format).map_err(|m| error(inner, m)))?;
         // Inside a code span (`p ∝ A^-0.39`) the minus is ASCII, as code is written.
@@ -195,6 +223,8 @@ struct Eval<'a> {
     study: &'a StudyDef,
     df: &'a DataFrame,
     values: &'a [(String, f64)],
+    /// Check only: `df` has the columns and no rows, and `values` is empty.
+    dry: bool,
 }
 
 /// A cursor over an expression's text.
@@ -373,6 +403,15 @@ impl Eval<'_> {
         }
         if self.column(name).is_none() && name.contains('.') {
             let prefix = name.split('.').next().unwrap_or(name);
+            let exported = self
+                .study
+                .report
+                .figures
+                .iter()
+                .any(|f| f.kind().replace('-', "_") == prefix);
+            if self.dry && exported {
+                return Ok(1.0);
+            }
             let known: Vec<&str> = self
                 .values
                 .iter()
@@ -382,7 +421,7 @@ impl Eval<'_> {
             return Err(format!(
                 "no value `{full}`{}",
                 if known.is_empty() {
-                    " (no figure of this study exports one by that prefix)".to_string()
+                    format!(" (the study has no `{prefix}` figure, or it exports no such value)")
                 } else {
                     format!("; this study's `{prefix}` values are {}", known.join(", "))
                 }
@@ -390,6 +429,7 @@ impl Eval<'_> {
         }
         let rows = self.rows(name, selector)?;
         match rows.as_slice() {
+            _ if self.dry => Ok(1.0),
             [v] => Ok(*v),
             [] => Err(format!("`{full}` matches no case with a value")),
             _ => Err(format!(
@@ -427,7 +467,7 @@ impl Eval<'_> {
                 ));
             }
         };
-        if rows.is_empty() {
+        if rows.is_empty() && !self.dry {
             return Err(format!("`{func}({column}[…])` matches no case"));
         }
         Ok(v)

@@ -139,6 +139,14 @@ pub enum StudyError {
         /// The field.
         source: InvalidField,
     },
+    /// A findings placeholder that cannot be rendered (bad syntax, an unknown column or value).
+    #[error("{file}: {source}")]
+    Findings {
+        /// The file.
+        file: String,
+        /// The study and the placeholder.
+        source: crate::findings::FindingsError,
+    },
     /// A report figure that names something the study does not have.
     #[error("study {file}: report figure `{figure}`: {message}")]
     Figure {
@@ -336,6 +344,10 @@ impl StudyDef {
             report,
         };
         study.check_figures()?;
+        crate::findings::check(&study).map_err(|source| StudyError::Findings {
+            file: study.origin.clone(),
+            source,
+        })?;
         Ok(study)
     }
 

@@ -35,23 +35,25 @@ fn builtin_findings_render_from_the_committed_results() {
 }
 
 /// The smoke study with these findings.
-fn smoke_with(findings: &str) -> StudyDef {
+fn smoke_with(findings: &str) -> Result<StudyDef, studies::study::StudyError> {
     let text = format!(
         "findings = \"{findings}\"\n{}",
         studies::builtin::find("smoke").unwrap().text
     );
-    StudyDef::parse(&text, "smoke.toml", "smoke").unwrap()
+    StudyDef::parse(&text, "smoke.toml", "smoke")
 }
 
 /// Placeholders select rows by axis short names (numbers compare as numbers), aggregate, do
-/// arithmetic and format; an unknown column, named value or function, a selector that matches no
-/// case or several, and bad syntax are errors that name the study and the placeholder.
+/// arithmetic and format; an unknown column, named value or function, a bad format or syntax is
+/// an error when the study file is read (before any case runs), and a selector that matches no
+/// case or several is one when the report is written; both name the study and the placeholder.
 #[test]
 fn placeholders_render_and_bad_ones_name_study_and_placeholder() {
     let ok = smoke_with(
         "{count(id)} cases; {p_peak_mpa[width=1,penalty_factor=50]:.3} MPa; \
          {max(p_peak_mpa[width=0.6]):.2}; {(1-2)*3:+.1}; {{literal}}; `{-1:.1}`",
-    );
+    )
+    .unwrap();
     let text = render(&ok).unwrap();
     let df = committed_results("smoke");
     let p = studies::results::f64s(&df, "p_peak_mpa").unwrap();
@@ -61,19 +63,31 @@ fn placeholders_render_and_bad_ones_name_study_and_placeholder() {
         p[2].max(p[3])
     );
     assert_eq!(text, want);
-    for (placeholder, says) in [
-        ("nope", "no column or axis `nope`"),
-        ("convergence.order", "no value `convergence.order`"),
-        ("p_peak_mpa[width=9]", "matches no case"),
-        ("p_peak_mpa[width=1.0]", "matches 2 cases"),
-        ("p_peak_mpa[colour=red]", "no column or axis `colour`"),
-        ("median(p_peak_mpa)", "unknown function `median`"),
-        ("p_peak_mpa[width=1,penalty_factor=20]:x", "format `x`"),
-        ("1 +", "expected a value"),
+    for (placeholder, at_parse, says) in [
+        ("nope", true, "no column or axis `nope`"),
+        ("convergence.order", true, "no value `convergence.order`"),
+        ("p_peak_mpa[width=9]", false, "matches no case"),
+        ("p_peak_mpa[width=1.0]", false, "matches 2 cases"),
+        ("p_peak_mpa[colour=red]", true, "no column or axis `colour`"),
+        ("median(p_peak_mpa)", true, "unknown function `median`"),
+        (
+            "p_peak_mpa[width=1,penalty_factor=20]:x",
+            true,
+            "format `x`",
+        ),
+        ("1 +", true, "expected a value"),
     ] {
-        let e = render(&smoke_with(&format!("text {{{placeholder}}} text")))
-            .unwrap_err()
-            .to_string();
+        let e = match smoke_with(&format!("text {{{placeholder}}} text")) {
+            Err(e) => {
+                assert!(at_parse, "{placeholder}: rejected when read: {e}");
+                assert!(e.to_string().starts_with("smoke.toml: "), "{e}");
+                e.to_string()
+            }
+            Ok(study) => {
+                assert!(!at_parse, "{placeholder}: not rejected when read");
+                render(&study).unwrap_err().to_string()
+            }
+        };
         assert!(
             e.contains("study `smoke`") && e.contains(&format!("`{{{placeholder}}}`")),
             "{e}"
