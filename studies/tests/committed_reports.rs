@@ -1,7 +1,8 @@
 //! The committed reports (`reports/<study>/`) are what the report code renders from their own
-//! `results.csv`: every section of `summary.md` before the findings, except the two drawn from
+//! `results.csv`: every section of `summary.md` including the findings, except the two drawn from
 //! case files (pressure–time curves from the histories, fragmentation frames), and every SVG
-//! except those two. This keeps the reports and the report code in step without running a case.
+//! except those two. This keeps the reports, the study files' findings and the report code in
+//! step without running a case.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
@@ -10,10 +11,9 @@ use studies::runner::StudyRun;
 /// Sections drawn from case files, which a results table alone cannot render.
 const FROM_CASE_FILES: [&str; 2] = ["Pressure against time", "Fragmentation frames"];
 
-/// `## ` sections of a summary, as (heading, text), up to the findings.
+/// `## ` sections of a summary, as (heading, text).
 fn sections(md: &str) -> Vec<(String, String)> {
-    let body = md.split("\n## Findings").next().unwrap_or(md);
-    body.split("\n## ")
+    md.split("\n## ")
         .map(|s| {
             let (head, rest) = s.split_once('\n').unwrap_or((s, ""));
             (head.trim_start_matches("# ").to_string(), rest.to_string())
