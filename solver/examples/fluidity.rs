@@ -37,13 +37,8 @@ fn main() {
                     };
                     let out = sim.run(&mut Silent);
                     let last = out.history.last().copied().unwrap_or_default();
-                    let softened = sim
-                        .system()
-                        .elements
-                        .softened
-                        .iter()
-                        .filter(|s| **s)
-                        .count();
+                    let el = &sim.system().elements;
+                    let softened = (0..el.len()).filter(|&i| el.softened(i)).count();
                     if let Ok(mut r) = results.lock() {
                         r.push((
                             k,

@@ -36,7 +36,7 @@ fn main() {
     let mut reported = 0;
     let sys = sim.system_mut();
     let mut step = 0u64;
-    while sys.time < 0.45 && reported < n {
+    while sys.time() < 0.45 && reported < n {
         if sys.step().is_err() {
             break;
         }
@@ -50,11 +50,11 @@ fn main() {
             reported += 1;
             let (a, c) = (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize);
             let size = sys.elements.size[a].min(sys.elements.size[c]);
-            let factor = 0.5 * (sys.elements.strength[a] + sys.elements.strength[c]);
+            let factor = 0.5 * (sys.elements.size_factor[a] + sys.elements.size_factor[c]);
             let x = 0.5 * (sys.elements.ref_centroid[a] + sys.elements.ref_centroid[c]);
             println!(
                 "t {:.4} s bond {k}: size {:.3} m, s = {:.2}, x − b = {:+.3} m, depth {:.3} m, limits T {:.2} c {:.2} MPa",
-                sys.time,
+                sys.time(),
                 size,
                 factor,
                 x.x - b,
@@ -73,7 +73,7 @@ fn main() {
     }
     println!(
         "{reported} bonds broken after {step} steps, t = {:.4} s",
-        sys.time
+        sys.time()
     );
     by_size.sort_by(|p, q| p.0.total_cmp(&q.0));
     for (size, factor, count) in by_size {

@@ -245,32 +245,36 @@ impl Bonds {
     /// `2 K g_m r_mᵀ + (1/6) K d eᵀ`, and the energy `g_mᵀ K g_m + (1/12) dᵀ K d` — the same numbers
     /// as the two-point sum, with half the arithmetic.
     pub fn accumulate_forces<const ENERGY: bool>(&self, el: &mut Elements) -> Real {
-        if self.shear_ratio == 1.0 {
-            self.accumulate::<ENERGY, true, false>(el, &mut Vec::new())
-        } else {
-            self.accumulate::<ENERGY, false, false>(el, &mut Vec::new())
-        }
+        self.accumulate(el, ENERGY, false, &mut Vec::new())
     }
 
-    /// As [`Bonds::accumulate_forces`], and also checks the failure criterion (paper eq. 1 plus
-    /// tension) at both Gauss points of every intact bond: it breaks when `t_n > T` or
-    /// `|t_s| > c + μ max(−t_n, 0)`. Breaking bonds are pushed to `breaks` (by index order); their
-    /// state is left for the caller to change after the step.
-    pub fn accumulate_forces_with_failure<const ENERGY: bool>(
+    /// As [`Bonds::accumulate_forces`] (with the stored energy only when `energy` is true), and
+    /// when `failure` is true also checks the failure criterion (paper eq. 1 plus tension) at both
+    /// Gauss points of every intact bond: it breaks when `t_n > T` or `|t_s| > c + μ max(−t_n, 0)`
+    /// (`c + μ σ_n`, σ_n signed, for eq. 1 alone). Breaking bonds are pushed to `breaks` (by index
+    /// order); their state is left for the caller to change after the step.
+    pub fn accumulate(
         &self,
         el: &mut Elements,
+        energy: bool,
+        failure: bool,
         breaks: &mut Vec<u32>,
     ) -> Real {
-        if self.shear_ratio == 1.0 {
-            self.accumulate::<ENERGY, true, true>(el, breaks)
-        } else {
-            self.accumulate::<ENERGY, false, true>(el, breaks)
+        match (energy, self.shear_ratio == 1.0, failure) {
+            (true, true, true) => self.accumulate_with::<true, true, true>(el, breaks),
+            (true, true, false) => self.accumulate_with::<true, true, false>(el, breaks),
+            (true, false, true) => self.accumulate_with::<true, false, true>(el, breaks),
+            (true, false, false) => self.accumulate_with::<true, false, false>(el, breaks),
+            (false, true, true) => self.accumulate_with::<false, true, true>(el, breaks),
+            (false, true, false) => self.accumulate_with::<false, true, false>(el, breaks),
+            (false, false, true) => self.accumulate_with::<false, false, true>(el, breaks),
+            (false, false, false) => self.accumulate_with::<false, false, false>(el, breaks),
         }
     }
 
     /// The force loop. With `ISOTROPIC` (k_n = k_s for every bond, the default) `K = k I` and the
     /// current normal is not needed at all.
-    fn accumulate<const ENERGY: bool, const ISOTROPIC: bool, const FAILURE: bool>(
+    fn accumulate_with<const ENERGY: bool, const ISOTROPIC: bool, const FAILURE: bool>(
         &self,
         el: &mut Elements,
         breaks: &mut Vec<u32>,

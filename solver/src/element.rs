@@ -39,6 +39,23 @@ pub const FIX_X: Fixity = 1;
 /// Every material point keeps its y coordinate.
 pub const FIX_Y: Fixity = 2;
 
+/// Zeroes the components of a centroid velocity (or force) `v` and a rate (or generalised force)
+/// `fd` that the constraint `fix` holds: `FIX_X` holds `c_x`, `F_11`, `F_12`; `FIX_Y` holds `c_y`,
+/// `F_21`, `F_22`.
+#[inline(always)]
+pub fn mask_fixed(fix: Fixity, v: &mut Vec2, fd: &mut Mat2) {
+    if fix & FIX_X != 0 {
+        v.x = 0.0;
+        fd.m11 = 0.0;
+        fd.m12 = 0.0;
+    }
+    if fix & FIX_Y != 0 {
+        v.y = 0.0;
+        fd.m21 = 0.0;
+        fd.m22 = 0.0;
+    }
+}
+
 /// Element state as a struct of arrays, indexed by [`ElementId`].
 ///
 /// Splitting (a later capability) appends elements; nothing is removed mid-step.
@@ -83,11 +100,9 @@ pub struct Elements {
     /// Corotated stress σ' = C : ε, Pa (tension positive).
     pub stress: Vec<Mat2>,
 
-    /// Size–strength factor s(L) of each element (1: no size effect).
-    pub strength: Vec<Real>,
-    /// True once the element has yielded and softened to residual strength.
-    pub softened: Vec<bool>,
-    /// Plastic state (plastic strain, softening, dissipation).
+    /// Size factor s(L) on the peak strengths of each element (1: no size effect).
+    pub size_factor: Vec<Real>,
+    /// Plastic state (plastic strain, softening flag, dissipation).
     pub plastic: Vec<crate::material::PlasticState>,
 
     // --- forces of the current step ---
@@ -131,8 +146,7 @@ impl Elements {
         self.rotation.push(Vec2::new(1.0, 0.0));
         self.strain.push(Mat2::zeros());
         self.stress.push(Mat2::zeros());
-        self.strength.push(1.0);
-        self.softened.push(false);
+        self.size_factor.push(1.0);
         self.plastic.push(crate::material::PlasticState::default());
         self.force.push(Vec2::zeros());
         self.gforce.push(Mat2::zeros());
@@ -165,8 +179,7 @@ impl Elements {
         self.rotation[to] = self.rotation[from];
         self.strain[to] = self.strain[from];
         self.stress[to] = self.stress[from];
-        self.strength[to] = self.strength[from];
-        self.softened[to] = self.softened[from];
+        self.size_factor[to] = self.size_factor[from];
         self.plastic[to] = self.plastic[from];
         self.fixity[to] = self.fixity[from];
     }
@@ -216,6 +229,11 @@ impl Elements {
     #[inline(always)]
     pub fn velocity_at_arm(&self, i: usize, arm: &Vec2) -> Vec2 {
         self.v[i] + self.fdot[i] * arm
+    }
+
+    /// True once element `i` has yielded and softened to residual strength.
+    pub fn softened(&self, i: usize) -> bool {
+        self.plastic[i].softened
     }
 
     /// Current polygon of element `i`.

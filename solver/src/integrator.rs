@@ -2,11 +2,17 @@
 //!
 //! Velocities live at half steps: `v_{n+½} = v_{n−½} + Δt a_n`, `x_{n+1} = x_n + Δt v_{n+½}`.
 //! The step is `Δt = safety · 2/ω_max`, with `ω_max` the highest natural frequency of the bonded
-//! assembly, found by power iteration on `M⁻¹K` (see [`crate::system::System::estimate_max_frequency`]).
+//! assembly, found by power iteration on `M⁻¹K` (see [`crate::System::estimate_max_frequency`]).
 //! Leapfrog is stable for `Δt < 2/ω_max`, so a safety factor above 1 is expected to diverge; the solver
-//! then reports [`crate::status::Halt::Diverged`] instead of producing NaN.
+//! then reports a divergence halt ([`crate::Halt::NonFinite`] or [`crate::Halt::EnergyGrowth`],
+//! status [`crate::Status::Diverged`]) instead of producing NaN.
+//!
+//! This module holds the parameters and the integrator itself: [`leapfrog`] kicks and drifts every
+//! element under the forces the assembly left in its accumulators, with damping and fixity, and
+//! returns the kinetic energy and damping powers the ledger books.
 
-use crate::math::Real;
+use crate::element::{Elements, mask_fixed};
+use crate::math::{Mat2, Real, Vec2, ddot};
 use serde::{Deserialize, Serialize};
 
 /// Damping of the explicit scheme.
@@ -66,8 +72,8 @@ impl Default for IntegratorParams {
 
 impl IntegratorParams {
     /// Checks the parameters; the error names the field.
-    pub fn validate(&self) -> Result<(), crate::scene::InvalidField> {
-        use crate::scene::check;
+    pub fn validate(&self) -> Result<(), crate::validate::InvalidField> {
+        use crate::validate::check;
         check(
             "safety_factor",
             self.safety_factor,
@@ -87,7 +93,7 @@ impl IntegratorParams {
             "a factor > 1",
         )?;
         if self.energy_interval == 0 {
-            return Err(crate::scene::InvalidField {
+            return Err(crate::validate::InvalidField {
                 field: "energy_interval".into(),
                 value: 0.0,
                 expected: "a step count >= 1",
@@ -109,6 +115,79 @@ impl IntegratorParams {
             ),
         }
     }
+}
+
+/// Factor on the critical step that a damping law needs. Local damping multiplies a force that
+/// opposes the motion by up to `1 + α`, which raises the effective stiffness by as much, so the stable
+/// step shrinks by `1/sqrt(1 + α)` (without this, α = 0.8 at a safety factor of 0.8 diverges).
+/// Mass-proportional damping, integrated semi-implicitly, needs no reduction.
+pub fn damping_step_factor(damping: &Damping) -> Real {
+    match damping {
+        Damping::Local { alpha } => 1.0 / (1.0 + alpha).sqrt(),
+        Damping::None | Damping::MassProportional { .. } => 1.0,
+    }
+}
+
+/// What one leapfrog pass reports to the ledger (W/m and J/m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KickPowers {
+    /// Kinetic energy in the product form `½ v_{n−½}·M v_{n+½}` (only when asked for).
+    pub kinetic: Real,
+    /// Power of the damping forces at `v_{n−½}` and at `v_{n+½}` (negative when dissipating).
+    pub damp_before: Real,
+    /// See `damp_before`.
+    pub damp_after: Real,
+}
+
+/// One leapfrog step of every element: kick `v_{n+½} = v_{n−½} + Δt M⁻¹ f_n` (with damping) under
+/// the forces in the accumulators `force`/`gforce` (internal forces included), zero the
+/// constrained components, then drift `x_{n+1} = x_n + Δt v_{n+½}`. With `kinetic` it also sums
+/// the product-form kinetic energy.
+pub fn leapfrog(el: &mut Elements, dt: Real, damping: Damping, kinetic: bool) -> KickPowers {
+    let damped = !matches!(damping, Damping::None);
+    let mut out = KickPowers::default();
+    for i in 0..el.len() {
+        let (fc, g) = (el.force[i], el.gforce[i]);
+        let (v0, fd0) = (el.v[i], el.fdot[i]);
+        let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
+        let inv_m = el.inv_mass[i];
+        let (mut v1, mut fd1) = match damping {
+            Damping::None => (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt),
+            Damping::MassProportional { alpha } => {
+                let (a, b) = (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
+                (
+                    (v0 * a + fc * (dt * inv_m)) * b,
+                    (fd0 * a + g * jinv * dt) * b,
+                )
+            }
+            Damping::Local { alpha } => {
+                let fc = Vec2::new(local_damp(fc.x, v0.x, alpha), local_damp(fc.y, v0.y, alpha));
+                let g = Mat2::new(
+                    local_damp(g.m11, fd0.m11, alpha),
+                    local_damp(g.m12, fd0.m12, alpha),
+                    local_damp(g.m21, fd0.m21, alpha),
+                    local_damp(g.m22, fd0.m22, alpha),
+                );
+                (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt)
+            }
+        };
+        mask_fixed(el.fixity[i], &mut v1, &mut fd1);
+        if damped {
+            // The damping force is whatever the kick did beyond the undamped forces.
+            let dc = (v1 - v0) * (m / dt) - fc;
+            let dg = (fd1 - fd0) * j / dt - g;
+            out.damp_before += v0.dot(&dc) + ddot(&fd0, &dg);
+            out.damp_after += v1.dot(&dc) + ddot(&fd1, &dg);
+        }
+        if kinetic {
+            out.kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
+        }
+        el.v[i] = v1;
+        el.fdot[i] = fd1;
+        el.c[i] += v1 * dt;
+        el.f[i] += fd1 * dt;
+    }
+    out
 }
 
 /// The local-damping reduction of one force component.

@@ -1,56 +1,17 @@
-//! Scene description and its validation.
-//!
-//! The full indentation scene arrives with the contact capability; for now this module holds the
-//! validation error every parameter struct reports.
-
-use crate::math::Real;
-
-/// A parameter outside its valid range. The message names the field and what was expected.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("invalid `{field}` = {value}: expected {expected}")]
-pub struct InvalidField {
-    /// Dotted path of the field.
-    pub field: String,
-    /// The offending value.
-    pub value: Real,
-    /// What was expected (with unit).
-    pub expected: &'static str,
-}
-
-impl InvalidField {
-    /// Prefixes the field path with `outer.`.
-    pub fn within(mut self, outer: &str) -> Self {
-        self.field = format!("{outer}.{}", self.field);
-        self
-    }
-}
-
-/// Checks `value` with `ok` (NaN always fails).
-pub fn check(
-    field: &str,
-    value: Real,
-    ok: impl Fn(Real) -> bool,
-    expected: &'static str,
-) -> Result<(), InvalidField> {
-    if value.is_finite() && ok(value) {
-        Ok(())
-    } else {
-        Err(InvalidField {
-            field: field.to_string(),
-            value,
-            expected,
-        })
-    }
-}
+//! The indentation scene: one case's geometry, materials, mesh, loading, numerics and stop rules,
+//! as a serde-deserialisable struct with the paper's parameters as defaults, its presets, and its
+//! validation (each field named by its dotted path).
 
 use crate::bond::BondParams;
 use crate::contact::ContactParams;
-use crate::fracture::{FailureParams, Strengths};
+use crate::fracture::{FailureParams, PeakStrengths};
 use crate::integrator::IntegratorParams;
 use crate::material::Elastic;
 use crate::material::Plastic;
+use crate::math::Real;
 use crate::mesh::QuadtreeSpec;
-use crate::strength::StrengthSpec;
+use crate::strength::SizeEffect;
+use crate::validate::{InvalidField, check};
 use serde::{Deserialize, Serialize};
 
 /// The layer of ice on its rigid base (the half `x ≥ 0` is modelled).
@@ -182,7 +143,7 @@ pub struct Scene {
     /// Fragmentation controls.
     pub failure: FailureParams,
     /// Size–strength curve and size measure.
-    pub strength: StrengthSpec,
+    pub strength: SizeEffect,
     /// Bond law (the intact mesh lines).
     pub bond: BondParams,
     /// Contact between fragments.
@@ -217,10 +178,10 @@ impl Scene {
     pub const PRESETS: [&'static str; 3] = ["paper-b1.0", "paper-b0.6", "paper-b0.2"];
 
     /// The peak strengths the failure criteria use (those of the plastic law).
-    pub fn strengths(&self) -> Strengths {
-        Strengths {
+    pub fn peak_strengths(&self) -> PeakStrengths {
+        PeakStrengths {
             cohesion: self.plastic.cohesion,
-            friction: self.plastic.friction_deg.to_radians(),
+            friction_rad: self.plastic.friction_deg.to_radians(),
             tension: self.plastic.tension,
         }
     }

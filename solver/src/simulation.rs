@@ -3,13 +3,15 @@
 
 use crate::bond::BondState;
 use crate::boundary::Support;
-use crate::contact::Indenter;
+use crate::fracture::{fragment_sizes, fragments};
+use crate::indenter::Indenter;
 use crate::math::{Real, Vec2};
 use crate::mesh::quadtree_layer;
 use crate::observer::{Frame, HistoryRow, Observer};
-use crate::scene::{InvalidField, Scene};
+use crate::scene::Scene;
 use crate::status::{Halt, Status};
 use crate::system::System;
+use crate::validate::InvalidField;
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -109,10 +111,14 @@ impl Simulation {
         };
         system.enable_contact(scene.contact, Some(indenter));
         if scene.model.plasticity {
-            system.plasticity = Some(scene.plastic);
+            system.set_plasticity(Some(scene.plastic));
         }
         if scene.model.failure {
-            system.enable_failure(scene.failure, scene.strengths(), scene.strength.clone());
+            system.enable_failure(
+                scene.failure,
+                scene.peak_strengths(),
+                scene.strength.clone(),
+            );
         }
         Ok(Self {
             scene: scene.clone(),
@@ -139,9 +145,7 @@ impl Simulation {
     /// Indenter penetration, m.
     pub fn penetration(&self) -> Real {
         self.system
-            .contacts
-            .as_ref()
-            .and_then(|c| c.indenter)
+            .indenter()
             .map_or(0.0, |i| self.surface - i.bottom)
     }
 
@@ -150,11 +154,11 @@ impl Simulation {
         let el = &self.system.elements;
         let n = el.len();
         Frame {
-            time: self.system.time,
+            time: self.system.time(),
             penetration: self.penetration(),
             polygons: (0..n).map(|i| el.current_polygon(i)).collect(),
             fragment: fragments(n, &self.system.bonds).0,
-            softened: el.softened.clone(),
+            softened: (0..n).map(|i| el.softened(i)).collect(),
             stress: (0..n)
                 .map(|i| {
                     let s = el.global_stress(i);
@@ -164,9 +168,7 @@ impl Simulation {
             displacement: (0..n).map(|i| el.c[i] - el.ref_centroid[i]).collect(),
             indenter: self
                 .system
-                .contacts
-                .as_ref()
-                .and_then(|c| c.indenter)
+                .indenter()
                 .map_or_else(Vec::new, |i| i.outline()),
         }
     }
@@ -174,10 +176,9 @@ impl Simulation {
     fn row(&self) -> HistoryRow {
         let sys = &self.system;
         let e = sys.energies();
-        let (force, contact_length) = sys
-            .contacts
-            .as_ref()
-            .map_or((0.0, 0.0), |c| (c.indenter_force.y, c.contact_length));
+        let (force, contact_length) = sys.contacts().map_or((0.0, 0.0), |c| {
+            (c.indenter().force.y, c.indenter().contact_length)
+        });
         let broken = sys
             .bonds
             .state
@@ -185,13 +186,12 @@ impl Simulation {
             .filter(|s| **s != BondState::Intact)
             .count() as u64;
         let splits = sys
-            .failure
-            .as_ref()
+            .failure()
             .map_or(0, |f| f.counts.shear_splits + f.counts.tension_splits);
         let (ids, count) = fragments(sys.elements.len(), &sys.bonds);
         let (frag_mean, frag_max) = fragment_sizes(&ids, count, &sys.elements.area);
         HistoryRow {
-            time: sys.time,
+            time: sys.time(),
             penetration: self.penetration(),
             force,
             pressure: force / (0.5 * self.scene.indenter.width),
@@ -229,7 +229,7 @@ impl Simulation {
         let (mut status, mut reason) = (Status::Finished, None);
         let mut window = (0.0, 0usize);
         loop {
-            let t = self.system.time;
+            let t = self.system.time();
             if next_frame < frames.len() && t >= frames[next_frame] {
                 observer.on_frame(&self.frame());
                 next_frame += 1;
@@ -246,9 +246,8 @@ impl Simulation {
                 }
                 break;
             }
-            let row_due = self.system.time >= next_output;
-            let c = self.system.contacts.as_ref();
-            let force = c.map_or(0.0, |c| c.indenter_force.y);
+            let row_due = self.system.time() >= next_output;
+            let force = self.system.contacts().map_or(0.0, |c| c.indenter().force.y);
             let pressure = force / (0.5 * self.scene.indenter.width);
             peak.instant_pressure = peak.instant_pressure.max(pressure);
             window.0 += pressure;
@@ -265,7 +264,7 @@ impl Simulation {
                 observer.on_output(&row);
                 history.push(row);
                 next_output += run.output_interval;
-                let progress = (self.system.time / run.end_time).min(1.0);
+                let progress = (self.system.time() / run.end_time).min(1.0);
                 if progress - last_progress >= 0.001 {
                     observer.on_progress(progress);
                     last_progress = progress;
@@ -285,14 +284,18 @@ impl Simulation {
                 }
             }
         }
-        if status == Status::Finished && history.last().is_none_or(|r| r.time < self.system.time) {
+        if status == Status::Finished && history.last().is_none_or(|r| r.time < self.system.time())
+        {
             history.push(self.row());
         }
         observer.on_progress(1.0);
         let wall = start.elapsed().as_secs_f64();
-        let timing = self.system.timings;
-        let steps = self.system.steps;
-        let c = self.system.contacts.as_ref();
+        let timing = self.system.timings();
+        let steps = self.system.steps();
+        let (rebuilds, rebuild_time) = self
+            .system
+            .contacts()
+            .map_or((0, Duration::ZERO), |c| c.broad_rebuilds());
         Outcome {
             status,
             reason,
@@ -307,9 +310,9 @@ impl Simulation {
                 wall_seconds: wall,
                 bonds_seconds: secs(timing.bonds),
                 contact_seconds: secs(timing.contact),
-                broad_seconds: c.map_or(0.0, |c| secs(c.broad.rebuild_time)),
+                broad_seconds: secs(rebuild_time),
                 elements_seconds: secs(timing.elements),
-                broad_rebuilds: c.map_or(0, |c| c.broad.rebuilds),
+                broad_rebuilds: rebuilds,
                 element_steps_per_second: if wall > 0.0 {
                     steps as Real * elements_start as Real / wall
                 } else {
@@ -322,54 +325,4 @@ impl Simulation {
 
 fn secs(d: Duration) -> Real {
     d.as_secs_f64()
-}
-
-/// Fragment id of every element (connected components of intact bonds, numbered by their lowest
-/// element) and the number of fragments.
-pub fn fragments(n: usize, bonds: &crate::bond::Bonds) -> (Vec<u32>, usize) {
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
-    for k in 0..bonds.len() {
-        if bonds.state[k] == BondState::Intact {
-            let (a, b) = (find(&mut parent, bonds.a[k]), find(&mut parent, bonds.b[k]));
-            if a != b {
-                let (lo, hi) = (a.min(b), a.max(b));
-                parent[hi as usize] = lo;
-            }
-        }
-    }
-    let mut id = vec![u32::MAX; n];
-    let mut count = 0;
-    let out = (0..n as u32)
-        .map(|i| {
-            let r = find(&mut parent, i) as usize;
-            if id[r] == u32::MAX {
-                id[r] = count;
-                count += 1;
-            }
-            id[r]
-        })
-        .collect();
-    (out, count as usize)
-}
-
-/// Mean and largest area of the fragments other than the largest one (the intact body), m²;
-/// zeros when there is only one.
-pub fn fragment_sizes(ids: &[u32], count: usize, area: &[Real]) -> (Real, Real) {
-    if count < 2 {
-        return (0.0, 0.0);
-    }
-    let mut a = vec![0.0; count];
-    for (i, &f) in ids.iter().enumerate() {
-        a[f as usize] += area[i];
-    }
-    a.sort_by(|x, y| y.total_cmp(x));
-    let rest = &a[1..];
-    (rest.iter().sum::<Real>() / rest.len() as Real, rest[0])
 }

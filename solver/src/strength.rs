@@ -6,7 +6,7 @@
 //! it; which size measure a result used is recorded with it, because the paper is ambiguous.
 
 use crate::math::Real;
-use crate::scene::{InvalidField, check};
+use crate::validate::{InvalidField, check};
 use serde::{Deserialize, Serialize};
 
 /// A size–strength curve: the factor `s(L) ≥ 1` on the peak strengths at size `L` (m).
@@ -150,7 +150,7 @@ pub enum SizeMeasure {
 /// The size effect of a scene.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct StrengthSpec {
+pub struct SizeEffect {
     /// The curve.
     pub curve: SizeStrength,
     /// The size measure.

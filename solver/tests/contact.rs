@@ -4,7 +4,7 @@
 
 use solver::contact::ContactParams;
 use solver::element::{FIX_X, FIX_Y};
-use solver::math::{Mat2, Real, Vec2, vec2};
+use solver::math::{Real, Vec2, vec2};
 use solver::mesh::{self, Mesh};
 use solver::{BondParams, Damping, Elastic, IntegratorParams, System};
 
@@ -58,12 +58,12 @@ fn elastic_impact_returns_kinetic_energy() {
     let mut steps_apart = 0;
     while steps_apart < 2000 {
         sys.step().unwrap();
-        let (ee, _) = sys.contacts.as_ref().unwrap().active_points;
+        let (ee, _) = sys.contacts().unwrap().active_points();
         touched |= ee > 0;
         if touched && ee == 0 {
             steps_apart += 1;
         }
-        assert!(sys.steps < 200_000, "blocks never separated");
+        assert!(sys.steps() < 200_000, "blocks never separated");
     }
     let e = sys.energies();
     let ratio = e.mechanical() / ke0;
@@ -172,5 +172,4 @@ fn block_on_slope_slides_at_friction_angle() {
         "onset tan θ = {}",
         onset.tan()
     );
-    let _ = Mat2::zeros();
 }

@@ -4,24 +4,24 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::boundary::PointLoad;
-use solver::fracture::{FailureParams, MeshLine, SplitMode, Strengths};
+use solver::fracture::{FailureParams, MeshLine, PeakStrengths, SplitMode, SplitRequest};
 use solver::geometry;
 use solver::math::{Real, Vec2, mat2, vec2};
 use solver::mesh;
-use solver::strength::{SizeStrength, StrengthSpec};
+use solver::strength::{SizeEffect, SizeStrength};
 use solver::{BondParams, BondState, Damping, Elastic, IntegratorParams, System};
 use std::collections::HashMap;
 
-const ICE: Strengths = Strengths {
+const ICE: PeakStrengths = PeakStrengths {
     cohesion: 1.5e6,
-    friction: std::f64::consts::FRAC_PI_6,
+    friction_rad: std::f64::consts::FRAC_PI_6,
     tension: 0.5e6,
 };
 
-fn no_size_effect() -> StrengthSpec {
-    StrengthSpec {
+fn no_size_effect() -> SizeEffect {
+    SizeEffect {
         curve: SizeStrength::Constant,
-        ..StrengthSpec::default()
+        ..SizeEffect::default()
     }
 }
 
@@ -79,11 +79,15 @@ fn split_conserves_mass_momentum_and_topology() {
     }
     let before = totals(&sys);
     let n0 = sys.elements.len();
-    let splits: Vec<(u32, SplitMode, Vec2, Vec2)> = [(0u32, 0.3), (5, 1.2), (11, 2.0), (17, -0.7)]
+    let splits: Vec<SplitRequest> = [(0u32, 0.3), (5, 1.2), (11, 2.0), (17, -0.7)]
         .iter()
-        .map(|&(i, a): &(u32, Real)| {
+        .map(|&(element, a): &(u32, Real)| {
             let d = vec2(a.cos(), a.sin());
-            (i, SplitMode::Shear, d, d)
+            SplitRequest {
+                element,
+                mode: SplitMode::Shear,
+                directions: (d, d),
+            }
         })
         .collect();
     assert_eq!(sys.apply_fracture(&[], &splits), None);
@@ -144,7 +148,7 @@ fn split_conserves_mass_momentum_and_topology() {
     let children: Vec<(u32, u32)> = splits
         .iter()
         .enumerate()
-        .map(|(s, &(i, ..))| (i, (n0 + s) as u32))
+        .map(|(s, r)| (r.element, (n0 + s) as u32))
         .collect();
     for (key, &(a, b)) in &shared {
         let crack = children
@@ -213,7 +217,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
     let target = match (shear_ramp, mesh_line) {
         (true, _) => 10.0e6,
         (false, MeshLine::CutOff) => 2.0 * ICE.tension,
-        (false, MeshLine::MohrCoulomb) => 2.0 * ICE.cohesion / ICE.friction.tan(),
+        (false, MeshLine::MohrCoulomb) => 2.0 * ICE.cohesion / ICE.friction_rad.tan(),
     };
     let settle = (0.3 * ramp / dt) as u64;
     let mut step = 0u64;
@@ -263,7 +267,7 @@ fn bond_breaks_in_shear_at_coulomb_limit() {
 /// criterion `mesh_line` and asserts that it breaks at `c + μ σ_n` within 1%.
 fn assert_shear_break_at_coulomb_line(sn: Real, mesh_line: MeshLine) {
     let (_, ts) = break_specimen(-sn, true, mesh_line);
-    let expected = ICE.cohesion + ICE.friction.tan() * sn;
+    let expected = ICE.cohesion + ICE.friction_rad.tan() * sn;
     eprintln!(
         "{mesh_line:?}, shear at σ_n = {:+.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
         sn / 1e6,
@@ -283,7 +287,7 @@ fn assert_shear_break_at_coulomb_line(sn: Real, mesh_line: MeshLine) {
 #[test]
 fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
     let mc = MeshLine::MohrCoulomb;
-    let mu = ICE.friction.tan();
+    let mu = ICE.friction_rad.tan();
     let (tn, _) = break_specimen(0.0, false, mc);
     let apex = ICE.cohesion / mu;
     eprintln!(

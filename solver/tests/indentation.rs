@@ -131,7 +131,7 @@ fn run_steps(scene: &Scene, dt: Real, steps: u64) -> StepState {
     let sys = sim.system();
     StepState {
         momentum: sys.momentum(),
-        indenter: sys.contacts.as_ref().unwrap().indenter_force,
+        indenter: sys.contacts().unwrap().indenter().force,
         reactions: sys.boundary.reactions,
         history: out.history,
     }
@@ -255,8 +255,8 @@ fn layer_runs() -> &'static [LayerRun] {
                 let mut sim = Simulation::new(&scene).unwrap();
                 let out = sim.run(&mut Silent);
                 assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
-                let contacts = sim.system().contacts.as_ref().unwrap();
-                let mut points = contacts.indenter_points.clone();
+                let contacts = sim.system().contacts().unwrap();
+                let mut points = contacts.indenter().points.clone();
                 points.sort_by(|a, b| a.0.total_cmp(&b.0));
                 LayerRun {
                     density,
@@ -265,7 +265,7 @@ fn layer_runs() -> &'static [LayerRun] {
                     dt: out.counters.dt,
                     wall: out.counters.wall_seconds,
                     penetration: sim.penetration(),
-                    force: contacts.indenter_force.y,
+                    force: contacts.indenter().force.y,
                     points,
                 }
             })

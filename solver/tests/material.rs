@@ -214,7 +214,7 @@ fn perzyna_relaxation_is_exponential_and_step_independent() {
         softening: false,
         ..Plastic::default()
     };
-    let strength = p.strength(1.0, false);
+    let strength = p.limits(1.0, false);
     let tau = p.reference_stress / (p.fluidity * shear_coupling(30.0));
     let eps = shear_strain(-4e6, 4e6);
     let f_tr = strength.yield_function(&ICE.stress(&eps));
@@ -264,7 +264,7 @@ fn shear_at_rate(p: &Plastic, gdot: Real, dt: Real, duration: Real) -> Real {
         let eps = base + mat2(0.0, g, g, 0.0);
         sig = p.update(&ICE, &eps, dt, 1.0, &mut state);
     }
-    p.strength(1.0, false).yield_function(&sig)
+    p.limits(1.0, false).yield_function(&sig)
 }
 
 /// Perzyna, linear Φ, pure shear at constant rate ġ = 1e-3 /s (softening off): from
@@ -339,7 +339,7 @@ fn sweep() -> Vec<(Mat2, Mat2)> {
 #[test]
 fn rate_independent_return_is_on_surface_and_normal() {
     let p = rate_independent(false);
-    let st = p.strength(1.0, false);
+    let st = p.limits(1.0, false);
     let (s, _) = sin_cos_deg(30.0);
     let shear_grad = [0.5 * (1.0 + s), -0.5 * (1.0 - s)];
     let tol_f = 1e-9 * p.cohesion;

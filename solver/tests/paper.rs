@@ -9,11 +9,49 @@ use solver::{Scene, Simulation, Status};
 /// stop — not to a panic, NaN or divergence — within the paper's 0.3 s; the ice fragments (bonds
 /// break, more than one fragment), the peak pressure is positive, and the energy balance error
 /// stays below 1% at every history row (fracture, plastic and contact dissipation included).
+///
+/// Two exact claims about the fragmented layer:
+/// * the splits conserve area: the elements still tile the modelled half layer, `Σ A = H W`
+///   (60 m × 60 m), to 1e-9 relative;
+/// * until the first bond breaks the fragmenting model is the elastic layer: every history row
+///   before it has the elastic variant's (`model.plasticity = false, failure = false`) pressure to
+///   1e-12 relative (no element yields before a mesh line breaks, so the viscoplastic law returns
+///   the elastic trial stress and both runs make the same arithmetic).
 #[test]
 fn paper_scene_fragments_to_a_stop() {
     let scene = Scene::paper(1.0);
     let mut sim = Simulation::new(&scene).unwrap();
     let out = sim.run(&mut Silent);
+    let area: f64 = sim.system().elements.area.iter().sum();
+    let layer = scene.layer.thickness * scene.layer.half_width;
+    assert!(
+        (area / layer - 1.0).abs() < 1e-9,
+        "elements cover {area} m² of the {layer} m² layer"
+    );
+    let intact: Vec<_> = out
+        .history
+        .iter()
+        .take_while(|r| r.bonds_broken == 0)
+        .collect();
+    let first_break = intact.last().map_or(0.0, |r| r.time);
+    assert!(
+        intact.len() >= 5 && intact.iter().any(|r| r.pressure_mean > 0.0),
+        "only {} rows before the first bond broke",
+        intact.len()
+    );
+    let mut elastic = scene.clone().elastic();
+    elastic.run.end_time = first_break;
+    let elastic_out = Simulation::new(&elastic).unwrap().run(&mut Silent);
+    for (a, b) in intact.iter().zip(&elastic_out.history) {
+        assert_eq!(a.time, b.time);
+        assert!(
+            (a.pressure_mean - b.pressure_mean).abs() <= 1e-12 * b.pressure_mean.abs(),
+            "t = {}: fragmenting model {} Pa, elastic layer {} Pa",
+            a.time,
+            a.pressure_mean,
+            b.pressure_mean
+        );
+    }
     let last = out.history.last().unwrap();
     eprintln!(
         "paper B = 1.0 m: {:?} ({:?}) at t = {:.4} s; peak {:.3} MPa at {:.4} s; {} bonds broken, {} splits, {} fragments; {} steps in {:.1} s",

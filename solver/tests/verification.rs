@@ -35,14 +35,14 @@ fn relative(a: Real, b: Real) -> Real {
 /// Steps until the kinetic energy is below `tol` times the stored energy (checked every 100 steps),
 /// or `max_steps`. Returns the steps taken.
 fn relax(sys: &mut System, tol: Real, max_steps: u64) -> u64 {
-    while sys.steps < max_steps {
+    while sys.steps() < max_steps {
         sys.run(100).unwrap();
         let e = sys.energies();
         if e.kinetic < tol * (e.elastic_elements + e.elastic_bonds) {
             break;
         }
     }
-    sys.steps
+    sys.steps()
 }
 
 /// Consistency: an affine field `x = a + B X` imposed on the irregular bonded mesh (squares,
@@ -263,7 +263,7 @@ fn bar_wave_speed(penalty_factor: Real) -> (Real, Real) {
             if arrival[r].is_none() && v >= half {
                 // Velocities live at half steps: v is at t − dt/2.
                 let frac = (half - prev[r]) / (v - prev[r]);
-                arrival[r] = Some(sys.time - dt * (1.5 - frac));
+                arrival[r] = Some(sys.time() - dt * (1.5 - frac));
             }
             prev[r] = v;
         }
@@ -291,7 +291,7 @@ fn confined_compression_apparent_stiffness() {
     sys.load(on_y(hgt), vec2(0.0, -sigma));
     relax(&mut sys, 1e-20, 200_000);
     let top: Vec<_> = sys
-        .boundary_edges
+        .boundary_edges()
         .iter()
         .filter(|e| on_y(hgt)(e))
         .copied()
@@ -422,7 +422,7 @@ fn rigid_motion_conserves_momentum_with_centrifugal_strain_only() {
     }
     eprintln!(
         "rigid motion: time {:.3e} s, worst centrifugal stress error {worst:.2e}",
-        sys.time
+        sys.time()
     );
     assert!(worst < 0.02, "centrifugal stress error {worst}");
 }

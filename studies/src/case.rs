@@ -36,7 +36,7 @@ pub enum SceneError {
         /// The file (or preset name).
         file: PathBuf,
         /// The field.
-        source: solver::scene::InvalidField,
+        source: solver::InvalidField,
     },
 }
 

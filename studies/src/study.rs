@@ -33,8 +33,8 @@
 
 use crate::hash;
 use serde::{Deserialize, Serialize};
+use solver::InvalidField;
 use solver::Scene;
-use solver::scene::InvalidField;
 use std::path::Path;
 use toml::{Table, Value};
 

@@ -52,8 +52,8 @@ impl Default for ContactParams {
 
 impl ContactParams {
     /// Checks the parameters; the error names the field.
-    pub fn validate(&self) -> Result<(), crate::scene::InvalidField> {
-        use crate::scene::check;
+    pub fn validate(&self) -> Result<(), crate::validate::InvalidField> {
+        use crate::validate::check;
         check(
             "normal_stiffness",
             self.normal_stiffness,

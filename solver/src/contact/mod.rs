@@ -5,13 +5,377 @@
 //!   last build, or when bonds have broken. Bonded pairs are excluded while their bond holds.
 //! * Only free faces (edges not covered by an intact bond) take part, so elements inside intact ice,
 //!   whose corners overlap by bond-sized amounts, never see contact.
-//! * [`narrow`]: vertex-to-edge detection between convex polygons.
+//! * [`detect`]: half-edge-to-face detection between convex polygons, pure functions with their
+//!   sign conventions.
 //! * [`law`]: the force law — normal penalty, incremental tangential spring, Coulomb limit with
 //!   cohesion — and its parameters.
+//! * [`history`]: tangential springs and pair states from step to step.
+//! * [`Contacts`] (here): the manager that runs them each step and applies the forces to both
+//!   bodies' generalised forces.
+//!
+//! Every pair is tested both ways with half weight, so face-to-face contact is neither counted
+//! twice nor one-sided. The force on B acts at the material point of B under the contact point.
+//! (Vertex-to-edge contact with vertex tributaries was tried first: at corners and element
+//! junctions its forces jump, and an undamped impact then gained 50% energy.)
 
 pub mod broad;
+pub mod detect;
+pub mod history;
 pub mod law;
-pub mod narrow;
 
 pub use law::{ContactParams, PairState};
-pub use narrow::{Contacts, Indenter};
+
+use crate::bond::{BondState, Bonds};
+use crate::element::Elements;
+use crate::indenter::Indenter;
+use crate::math::{Real, Vec2, outer, perp};
+use broad::BroadPhase;
+use detect::{Body, Candidate, INDENTER, Shapes, bounds, faces_of, half_edge_contacts};
+use history::ContactHistory;
+use law::point_force;
+
+/// One applied contact force, kept for the energy ledger.
+#[derive(Clone, Copy, Debug)]
+struct Applied {
+    element: u32,
+    arm: Vec2,
+    force: Vec2,
+}
+
+/// What the contact evaluation of one step found on the indenter.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct IndenterContact {
+    /// Force on the indenter from the layer, N/m (`y > 0`: the layer pushes the indenter up, as in
+    /// compression).
+    pub force: Vec2,
+    /// Largest x of a contact point on the indenter face, m.
+    pub contact_length: Real,
+    /// Points on the indenter face: (x of the contact point m, normal force N/m, tributary length
+    /// m). Pressure at a point is force / length.
+    pub points: Vec<(Real, Real, Real)>,
+}
+
+/// Reusable buffers of one evaluation (no allocation per step once warm).
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    found: Vec<Candidate>,
+    touching: Vec<(u32, u32)>,
+    applied: Vec<Applied>,
+}
+
+/// Contact state: broad phase, history, free faces and this step's results.
+#[derive(Clone, Debug)]
+pub struct Contacts {
+    /// Parameters.
+    pub params: ContactParams,
+    /// Broad phase.
+    pub(crate) broad: BroadPhase,
+    /// What the last evaluation found on the indenter.
+    pub(crate) indenter: IndenterContact,
+    /// Contact points at the last step (element–element, element–indenter).
+    pub(crate) active_points: (usize, usize),
+    /// Energy stored in the contact springs at the last step, J/m.
+    pub(crate) stored_energy: Real,
+    /// Bonded neighbours of each element: (other element, bond index).
+    neighbours: Vec<Vec<(u32, u32)>>,
+    /// Free-edge mask of each element (bit k: edge k is not covered by an intact bond).
+    free: Vec<u64>,
+    history: ContactHistory,
+    shapes: Shapes,
+    scratch: Scratch,
+}
+
+impl Contacts {
+    /// Contact for `elements` joined by `bonds`; the smallest element size sets the skin.
+    pub fn new(params: ContactParams, elements: &Elements, bonds: &Bonds) -> Self {
+        let h_min = elements
+            .size
+            .iter()
+            .copied()
+            .fold(Real::INFINITY, Real::min);
+        let mut c = Self {
+            params,
+            broad: BroadPhase::new(params.skin * h_min),
+            indenter: IndenterContact::default(),
+            active_points: (0, 0),
+            stored_energy: 0.0,
+            neighbours: Vec::new(),
+            free: Vec::new(),
+            history: ContactHistory::default(),
+            shapes: Shapes::default(),
+            scratch: Scratch::default(),
+        };
+        c.rebuild_neighbours(elements, bonds);
+        c
+    }
+
+    /// What the last evaluation found on the indenter.
+    pub fn indenter(&self) -> &IndenterContact {
+        &self.indenter
+    }
+
+    /// Contact points at the last step: (element–element, element–indenter).
+    pub fn active_points(&self) -> (usize, usize) {
+        self.active_points
+    }
+
+    /// Energy stored in the contact springs at the last step, J/m.
+    pub fn stored_energy(&self) -> Real {
+        self.stored_energy
+    }
+
+    /// Broad-phase rebuilds so far, and their wall time.
+    pub fn broad_rebuilds(&self) -> (u64, std::time::Duration) {
+        (self.broad.rebuilds, self.broad.rebuild_time)
+    }
+
+    /// Recomputes the bonded-neighbour lists (after bonds were added or elements split).
+    pub fn rebuild_neighbours(&mut self, elements: &Elements, bonds: &Bonds) {
+        self.neighbours = vec![Vec::new(); elements.len()];
+        for k in 0..bonds.len() {
+            let (a, b) = (bonds.a[k], bonds.b[k]);
+            self.neighbours[a as usize].push((b, k as u32));
+            self.neighbours[b as usize].push((a, k as u32));
+        }
+        self.broad.invalidate();
+    }
+
+    /// Bonds `broken` just broke: their faces become free and their pairs become candidates,
+    /// without a full broad-phase rebuild (the pairs are neighbours, so their boxes overlap).
+    pub fn bonds_broken(&mut self, broken: &[u32], bonds: &Bonds) {
+        if self.free.is_empty() {
+            return;
+        }
+        for &k in broken {
+            let k = k as usize;
+            let (a, b) = (bonds.a[k], bonds.b[k]);
+            let [ea, eb] = bonds.edge_index[k];
+            self.free[a as usize] |= 1u64 << ea;
+            self.free[b as usize] |= 1u64 << eb;
+            let pair = (a.min(b), a.max(b));
+            if let Err(at) = self.broad.pairs.binary_search(&pair) {
+                self.broad.pairs.insert(at, pair);
+            }
+        }
+    }
+
+    fn bonded(&self, bonds: &Bonds, i: u32, j: u32) -> bool {
+        self.neighbours[i as usize]
+            .iter()
+            .any(|&(o, k)| o == j && bonds.state[k as usize] == BondState::Intact)
+    }
+
+    /// Pairs that must not interact: bonded ones, and pairs of which one has no free edge.
+    fn excluded(&self, bonds: &Bonds, i: u32, j: u32) -> bool {
+        self.free[i as usize] == 0 || self.free[j as usize] == 0 || self.bonded(bonds, i, j)
+    }
+
+    fn update_free_edges(&mut self, el: &Elements, bonds: &Bonds) {
+        self.free.clear();
+        self.free.extend((0..el.len()).map(|i| {
+            let m = el.ref_polygon(i).len();
+            if m >= 64 { u64::MAX } else { (1u64 << m) - 1 }
+        }));
+        for k in 0..bonds.len() {
+            if bonds.state[k] == BondState::Intact {
+                let [ea, eb] = bonds.edge_index[k];
+                self.free[bonds.a[k] as usize] &= !(1u64 << ea);
+                self.free[bonds.b[k] as usize] &= !(1u64 << eb);
+            }
+        }
+    }
+
+    /// Detects contacts at the current placement and adds their forces to the elements. Returns the
+    /// stored contact energy, J/m. `dt` is the step (for tangential slip increments; 0 keeps the
+    /// springs as they are).
+    pub fn accumulate_forces(
+        &mut self,
+        el: &mut Elements,
+        bonds: &Bonds,
+        indenter: Option<&Indenter>,
+        dt: Real,
+    ) -> Real {
+        if self.broad.needs_rebuild(el, indenter.map(|i| i.bottom)) {
+            self.update_free_edges(el, bonds);
+            let ind = indenter.map(|i| i.aabb());
+            let mut broad = std::mem::take(&mut self.broad);
+            broad.rebuild(el, |i, j| self.excluded(bonds, i, j), ind);
+            self.broad = broad;
+        }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.applied.clear();
+        if !self.broad.pairs.is_empty() || !self.broad.near_indenter.is_empty() {
+            self.shapes.build(el);
+        }
+        // Detect: every half-edge of either element of a candidate pair against the other.
+        scratch.found.clear();
+        for &(i, j) in &self.broad.pairs {
+            self.detect(el, i, j, &mut scratch.found);
+            self.detect(el, j, i, &mut scratch.found);
+        }
+        let mut energy = 0.0;
+        scratch.touching.clear();
+        for c in &scratch.found {
+            let pair = (c.a.min(c.b), c.a.max(c.b));
+            let (cohesion, mu) = self.params.strength(self.history.pair(&pair));
+            energy += self.apply_contact(el, c, cohesion, mu, dt, &mut scratch.applied);
+            scratch.touching.push(pair);
+        }
+        let points_ee = scratch.found.len();
+        // Pair history: new pairs start in touch; a pair with no contact point has separated.
+        scratch.touching.sort_unstable();
+        scratch.touching.dedup();
+        self.history.end_step(&scratch.touching);
+        let (points_ind, e_ind) = match indenter {
+            Some(ind) => self.indenter_contacts(el, ind, &mut scratch),
+            None => {
+                self.indenter.force = Vec2::zeros();
+                self.indenter.contact_length = 0.0;
+                (0, 0.0)
+            }
+        };
+        energy += e_ind;
+        self.scratch = scratch;
+        self.active_points = (points_ee, points_ind);
+        self.stored_energy = energy;
+        energy
+    }
+
+    /// Half-edges of `a` pressing on faces of `b`.
+    fn detect(&self, el: &Elements, a: u32, b: u32, out: &mut Vec<Candidate>) {
+        let (ai, bi) = (a as usize, b as usize);
+        let sh = &self.shapes;
+        let reach = 0.5 * el.size[ai].min(el.size[bi]);
+        let face = Body {
+            points: sh.polygon(bi),
+            faces: sh.faces(bi),
+            bounds: sh.bounds(bi),
+            free: self.free[bi],
+        };
+        let (pa, box_a) = (sh.polygon(ai), sh.bounds(ai));
+        half_edge_contacts(el, a, pa, box_a, self.free[ai], b, &face, reach, out);
+    }
+
+    /// Applies the force of one element–element contact; returns its stored energy.
+    fn apply_contact(
+        &mut self,
+        el: &mut Elements,
+        c: &Candidate,
+        cohesion: Real,
+        mu: Real,
+        dt: Real,
+        applied: &mut Vec<Applied>,
+    ) -> Real {
+        let (ai, bi) = (c.a as usize, c.b as usize);
+        let h = 0.5 * (el.size[ai] + el.size[bi]);
+        // Half weight: every pair is tested both ways.
+        let w = 0.5 * c.len;
+        let (kn, ks) = (
+            self.params.normal_stiffness / h * w,
+            self.params.shear_stiffness / h * w,
+        );
+        let (n, t) = (c.normal, perp(&c.normal));
+        // Material points: A's contact point, and the point of B under it.
+        let arm_a = c.arm_a;
+        let arm_b = el.f[bi]
+            .try_inverse()
+            .unwrap_or_else(crate::math::Mat2::identity)
+            * (c.point - el.c[bi]);
+        let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
+        let key = (c.a, c.half, c.b);
+        let old = self.history.shear(&key);
+        let (fn_, fs) = point_force(kn, ks, c.depth, old, rel.dot(&t) * dt, cohesion * w, mu);
+        self.history.record_shear(key, fs);
+        let f = n * fn_ + t * fs;
+        apply(el, applied, c.a, arm_a, f);
+        apply(el, applied, c.b, arm_b, -f);
+        0.5 * fn_ * c.depth + if ks > 0.0 { 0.5 * fs * fs / ks } else { 0.0 }
+    }
+
+    /// Vertices of the candidate elements inside the indenter box. Returns (points, energy).
+    fn indenter_contacts(
+        &mut self,
+        el: &mut Elements,
+        ind: &Indenter,
+        scratch: &mut Scratch,
+    ) -> (usize, Real) {
+        self.indenter.force = Vec2::zeros();
+        self.indenter.contact_length = 0.0;
+        let outline = ind.corners();
+        let mut indenter_faces = [(Vec2::zeros(), Vec2::zeros(), 0.0); 4];
+        for (f, face) in indenter_faces.iter_mut().zip(faces_of(&outline)) {
+            *f = face;
+        }
+        // Faces: bottom, side, top; the left side is the symmetry line.
+        let indenter = Body {
+            points: &outline,
+            faces: &indenter_faces,
+            bounds: bounds(&outline),
+            free: 0b0111,
+        };
+        scratch.found.clear();
+        for &e in &self.broad.near_indenter {
+            let i = e as usize;
+            let reach = 0.5 * el.size[i];
+            let (pa, box_a) = (self.shapes.polygon(i), self.shapes.bounds(i));
+            half_edge_contacts(
+                el,
+                e,
+                pa,
+                box_a,
+                self.free[i],
+                INDENTER,
+                &indenter,
+                reach,
+                &mut scratch.found,
+            );
+        }
+        let mut energy = 0.0;
+        let mut total = Vec2::zeros();
+        self.indenter.points.clear();
+        for c in &scratch.found {
+            let i = c.a as usize;
+            let kn = ind.stiffness / el.size[i] * c.len;
+            let fn_ = kn * c.depth;
+            energy += 0.5 * fn_ * c.depth;
+            let f = c.normal * fn_;
+            apply(el, &mut scratch.applied, c.a, c.arm_a, f);
+            total -= f;
+            if c.normal.y < 0.0 {
+                self.indenter.contact_length = self
+                    .indenter
+                    .contact_length
+                    .max(c.point.x.min(ind.half_width));
+                self.indenter.points.push((c.point.x, fn_, c.len));
+            }
+        }
+        self.indenter.force = total;
+        (scratch.found.len(), energy)
+    }
+
+    /// Power of the contact forces of the last evaluation at the elements' current velocities, W/m.
+    pub fn power_on_elements(&self, el: &Elements) -> Real {
+        self.scratch
+            .applied
+            .iter()
+            .map(|a| a.force.dot(&el.velocity_at_arm(a.element as usize, &a.arm)))
+            .sum()
+    }
+
+    /// State of the pair `(i, j)` if it has ever touched.
+    pub fn pair_state(&self, i: u32, j: u32) -> Option<PairState> {
+        self.history.pair_state(&(i.min(j), i.max(j)))
+    }
+}
+
+/// Adds `force` at lever arm `arm` to element `element` and keeps it for the ledger.
+fn apply(el: &mut Elements, applied: &mut Vec<Applied>, element: u32, arm: Vec2, force: Vec2) {
+    let i = element as usize;
+    el.force[i] += force;
+    el.gforce[i] += outer(&force, &arm);
+    applied.push(Applied {
+        element,
+        arm,
+        force,
+    });
+}

@@ -73,8 +73,8 @@ impl Elastic {
     }
 
     /// Checks the constants; the error names the field.
-    pub fn validate(&self) -> Result<(), crate::scene::InvalidField> {
-        use crate::scene::check;
+    pub fn validate(&self) -> Result<(), crate::validate::InvalidField> {
+        use crate::validate::check;
         check("young", self.young, |v| v > 0.0, "a positive modulus in Pa")?;
         check(
             "poisson",

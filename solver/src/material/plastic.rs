@@ -96,7 +96,7 @@
 
 use crate::material::Elastic;
 use crate::math::{Mat2, Real, Vec2};
-use crate::scene::{InvalidField, check};
+use crate::validate::{InvalidField, check};
 use serde::{Deserialize, Serialize};
 
 /// Shape of the Perzyna overstress function Φ(F/F0).
@@ -204,7 +204,7 @@ impl PlasticState {
 
 /// The yield parameters in force for one element (peak scaled by the strength scale, or residual).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Strength {
+pub struct YieldLimits {
     /// Cohesion c, Pa.
     pub cohesion: Real,
     /// sin φ, −.
@@ -217,7 +217,7 @@ pub struct Strength {
     pub fluidity: Real,
 }
 
-impl Strength {
+impl YieldLimits {
     /// Shear yield function `(σa − σb)/2 + (σa + σb)/2 · sin φ − c cos φ`, Pa, for principal stresses
     /// σa ≥ σb (tension positive; > 0 outside).
     #[inline(always)]
@@ -240,7 +240,7 @@ impl Strength {
 
     /// Unconfined compressive strength `2c cos φ/(1 − sin φ)`, Pa.
     pub fn ucs(&self) -> Real {
-        2.0 * self.cohesion * self.cos_friction / (1.0 - self.sin_friction)
+        ucs(self.cohesion, self.sin_friction, self.cos_friction)
     }
 }
 
@@ -255,9 +255,16 @@ pub struct Principal {
     pub direction: Vec2,
 }
 
+/// Unconfined compressive strength `S = 2c cos φ/(1 − sin φ)` (the paper's eq. 3 inverted) of
+/// cohesion `c` (Pa) and `sin φ`, `cos φ`, Pa. The one place it is computed.
+#[inline]
+pub fn ucs(cohesion: Real, sin_friction: Real, cos_friction: Real) -> Real {
+    2.0 * cohesion * cos_friction / (1.0 - sin_friction)
+}
+
 /// In-plane principal values (σa, σb), σa ≥ σb, of the symmetric part of `t`.
 #[inline(always)]
-fn principal_values(t: &Mat2) -> (Real, Real) {
+pub fn principal_values(t: &Mat2) -> (Real, Real) {
     let mean = 0.5 * (t.m11 + t.m22);
     let half = 0.5 * (t.m11 - t.m22);
     let off = 0.5 * (t.m12 + t.m21);
@@ -316,7 +323,7 @@ struct Surfaces {
 }
 
 impl Surfaces {
-    fn new(s: &Strength, m: Real, l: Real) -> Self {
+    fn new(s: &YieldLimits, m: Real, l: Real) -> Self {
         let (p, q) = (0.5 * (1.0 + s.sin_friction), 0.5 * (1.0 - s.sin_friction));
         let a = [[p, -q], [-q, p], [1.0, 0.0], [0.0, 1.0]];
         let k = s.cohesion * s.cos_friction;
@@ -408,12 +415,12 @@ impl Plastic {
     /// Unconfined compressive strength at the peak values `S = 2c cos φ/(1 − sin φ)`, Pa
     /// (5.196e6 at the defaults; the paper's eq. 3 inverted).
     pub fn ucs(&self) -> Real {
-        self.strength(1.0, false).ucs()
+        self.limits(1.0, false).ucs()
     }
 
     /// The parameters in force: peak c and T times `strength_scale` before softening, residual
     /// (unscaled) after.
-    pub fn strength(&self, strength_scale: Real, softened: bool) -> Strength {
+    pub fn limits(&self, strength_scale: Real, softened: bool) -> YieldLimits {
         let (c, phi, t, g) = if softened {
             (
                 self.residual_cohesion,
@@ -430,7 +437,7 @@ impl Plastic {
             )
         };
         let (sin_friction, cos_friction) = phi.to_radians().sin_cos();
-        Strength {
+        YieldLimits {
             cohesion: c,
             sin_friction,
             cos_friction,
@@ -463,14 +470,41 @@ impl Plastic {
         state: &mut PlasticState,
     ) -> Mat2 {
         let trial = elastic.stress(&state.elastic_strain(strain));
-        let mut strength = self.strength(strength_scale, state.softened);
-        let (major, minor) = principal_values(&trial);
+        let principal = principal_values(&trial);
+        self.update_from_trial(
+            elastic,
+            strain,
+            &trial,
+            principal,
+            dt,
+            strength_scale,
+            state,
+        )
+    }
+
+    /// As [`Plastic::update`], given the trial stress `trial = C : (ε − εp)` of the current state
+    /// and its principal values `(σa, σb)` (the element stage computes both once and shares them
+    /// with the failure criteria).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn update_from_trial(
+        &self,
+        elastic: &Elastic,
+        strain: &Mat2,
+        trial: &Mat2,
+        (major, minor): (Real, Real),
+        dt: Real,
+        strength_scale: Real,
+        state: &mut PlasticState,
+    ) -> Mat2 {
+        let trial = *trial;
+        let mut strength = self.limits(strength_scale, state.softened);
         if strength.shear(major, minor) <= 0.0 && strength.tension_cutoff(major) <= 0.0 {
             return trial;
         }
         if self.softening && !state.softened {
             state.softened = true;
-            strength = self.strength(strength_scale, true);
+            strength = self.limits(strength_scale, true);
             if strength.shear(major, minor) <= 0.0 && strength.tension_cutoff(major) <= 0.0 {
                 return trial;
             }
@@ -886,7 +920,7 @@ mod tests {
     fn material_couplings() {
         let e = Elastic::default();
         let p = Plastic::default();
-        let st = p.strength(1.0, false);
+        let st = p.limits(1.0, false);
         let s = Surfaces::new(&st, e.p_wave_modulus(), e.lambda());
         let (l, mu) = (e.lambda(), e.shear_modulus());
         let hs = mu + (l + mu) * st.sin_friction.powi(2);

@@ -9,7 +9,7 @@
 
 use super::{LatticeBuilder, Mesh};
 use crate::math::{Real, Vec2};
-use crate::scene::{InvalidField, check};
+use crate::validate::{InvalidField, check};
 use std::collections::HashSet;
 
 /// Parameters of the half-layer quadtree mesh.

@@ -1,0 +1,264 @@
+//! The one force assembly of a system. Every force evaluation — a time step, the energy check of
+//! a halting run, a caller's `compute_forces`, and the power iteration of the stable-step
+//! estimate — goes through [`System::assemble`], so they cannot drift apart.
+//!
+//! Stages, in this order (the order of the floating-point sums into each element's accumulators):
+//! 1. bonds (with the mesh-line failure check during a step) and supports;
+//! 2. dead loads and gravity;
+//! 3. contact, with the indenter;
+//! 4. elements: polar decomposition, strain, the material law (advanced only during a step), the
+//!    stored energy, the centroid-failure check, and the internal force `−A R σ'`.
+
+use super::{MIN_DET_F, System};
+use crate::element::{Elements, rot};
+use crate::fracture::{SplitLimits, SplitRequest, split_check};
+use crate::material::{ConstitutiveLaw, ElementLaw, PlasticState, principal_values};
+use crate::math::{Mat2, Real, Vec2, ddot};
+use std::time::{Duration, Instant};
+
+/// Wall time spent per stage of the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Bond and support forces.
+    pub bonds: Duration,
+    /// Contact detection and forces.
+    pub contact: Duration,
+    /// Element stresses, damping and integration.
+    pub elements: Duration,
+}
+
+/// What one force evaluation includes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Pass {
+    /// A time step of `dt`: the material advances, bonds and elements are checked for failure
+    /// (if the system has a failure model), contact springs slide, and the stored energies are
+    /// summed only when `energy` is true.
+    Step {
+        /// The step, s.
+        dt: Real,
+        /// Sum the stored energies.
+        energy: bool,
+    },
+    /// The forces and stored energies of the current state; nothing advances (tangential
+    /// springs keep their history: zero slip increment).
+    Evaluate,
+    /// The linearised stiffness: elements, bonds and supports only, no loads, gravity or
+    /// contact, no energies, reactions left as they were.
+    Stiffness,
+}
+
+/// What a force evaluation found, besides the forces it left in the accumulators.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Assembled {
+    /// Stored energy of the elements, J/m.
+    pub elements: Real,
+    /// Stored energy of the bonds and supports, J/m.
+    pub bonds: Real,
+    /// Stored energy of the contact springs, J/m.
+    pub contact: Real,
+    /// Plastic dissipation so far (with the energies of a step), J/m.
+    pub plastic: Real,
+    /// Power of the dead loads and gravity at `v_{n−½}`, W/m.
+    pub external_power: Real,
+    /// Power of the contact forces on the elements at `v_{n−½}`, W/m.
+    pub contact_power: Real,
+    /// Power of the indenter on the contact springs, W/m.
+    pub indenter_power: Real,
+    /// The first element whose det F fell below [`MIN_DET_F`], with its det F.
+    pub degenerate: Option<(u32, Real)>,
+}
+
+impl System {
+    /// Evaluates all forces of `pass` at the current placement into the elements' accumulators;
+    /// during a step, also collects the bonds that break and the elements that split into the
+    /// scratch lists.
+    pub(crate) fn assemble(&mut self, pass: Pass) -> Assembled {
+        let t0 = Instant::now();
+        let mut out = Assembled::default();
+        let el = &mut self.elements;
+        el.force.fill(Vec2::zeros());
+        el.gforce.fill(Mat2::zeros());
+        let (dt, energy, failure) = match pass {
+            Pass::Step { dt, energy } => (Some(dt), energy, self.failure.as_ref()),
+            Pass::Evaluate => (None, true, None),
+            Pass::Stiffness => (None, false, None),
+        };
+        let check_bonds = failure.is_some_and(|f| f.params.bonds);
+        let split_limits = failure.filter(|f| f.params.splits).map(|f| &f.split_limits);
+
+        let mut t_bonds = t0;
+
+        // 1. Bonds and supports.
+        self.scratch.breaks.clear();
+        out.bonds = self
+            .bonds
+            .accumulate(el, energy, check_bonds, &mut self.scratch.breaks);
+        if pass == Pass::Stiffness {
+            self.boundary.ground_forces(el);
+        } else {
+            out.bonds += self.boundary.accumulate_ground_forces(el);
+
+            // 2. Dead loads and gravity.
+            self.boundary.accumulate_loads(el, self.load_scale);
+            let gravity = apply_gravity(el, &self.gravity, self.integrator.mass_scaling);
+            if dt.is_some() {
+                out.external_power = self.boundary.load_power(el, self.load_scale) + gravity;
+            }
+
+            t_bonds = Instant::now();
+
+            // 3. Contact.
+            if let Some(c) = self.contacts.as_mut() {
+                out.contact =
+                    c.accumulate_forces(el, &self.bonds, self.indenter.as_ref(), dt.unwrap_or(0.0));
+                if dt.is_some() {
+                    out.contact_power = c.power_on_elements(el);
+                    if let Some(ind) = self.indenter.as_ref() {
+                        out.indenter_power = c.indenter.force.y * ind.velocity;
+                    }
+                }
+            }
+        }
+        let t1 = Instant::now();
+        if dt.is_some() {
+            self.timings.bonds += t_bonds - t0;
+            self.timings.contact += t1 - t_bonds;
+        }
+
+        // 4. Elements.
+        self.scratch.splits.clear();
+        let stage = ElementStage {
+            dt,
+            energy,
+            split_limits,
+        };
+        let sums = match &self.law {
+            ElementLaw::Elastic(law) => stage.run(el, law, &mut self.scratch.splits),
+            ElementLaw::ElasticPlastic(law) => stage.run(el, law, &mut self.scratch.splits),
+        };
+        out.elements = sums.energy;
+        out.plastic = sums.dissipation;
+        out.degenerate = sums.degenerate;
+        if dt.is_some() {
+            self.timings.elements += t1.elapsed();
+        }
+        out
+    }
+
+    /// Evaluates all forces at the current placement without moving anything: fills the elements'
+    /// force accumulators (internal, bonds, supports, loads, gravity, contact) and stresses. Returns
+    /// the stored energies (elements; bonds and contact springs), J/m.
+    pub fn compute_forces(&mut self) -> (Real, Real) {
+        let a = self.assemble(Pass::Evaluate);
+        (a.elements, a.bonds + a.contact)
+    }
+}
+
+/// The element stage of one force evaluation.
+struct ElementStage<'a> {
+    /// The step when the material advances (none: evaluate the current state).
+    dt: Option<Real>,
+    /// Sum the stored energy and the plastic dissipation.
+    energy: bool,
+    /// The peak centroid-failure limits, when splits are checked.
+    split_limits: Option<&'a SplitLimits>,
+}
+
+/// Sums of the element stage.
+struct ElementSums {
+    energy: Real,
+    dissipation: Real,
+    degenerate: Option<(u32, Real)>,
+}
+
+impl ElementStage<'_> {
+    /// For every element: the polar decomposition `F = R U`, the strain `ε = U − I`, the trial
+    /// stress `C : (ε − εp)` and, during a step, the law's update; the stored energy
+    /// `½ A σ : (ε − εp)`; the split check on the trial stress (so an element that yields and
+    /// softens in this step can still split); the internal force `G −= A R σ`.
+    #[inline(always)]
+    fn run<L: ConstitutiveLaw>(
+        &self,
+        el: &mut Elements,
+        law: &L,
+        splits: &mut Vec<SplitRequest>,
+    ) -> ElementSums {
+        let elastic = law.elastic();
+        let mut sums = ElementSums {
+            energy: 0.0,
+            dissipation: 0.0,
+            degenerate: None,
+        };
+        for i in 0..el.len() {
+            let f = el.f[i];
+            if self.dt.is_some() {
+                let det = f.determinant();
+                if det < MIN_DET_F && sums.degenerate.is_none() {
+                    sums.degenerate = Some((i as u32, det));
+                }
+            }
+            let (cs, sn, u) = crate::math::polar(&f);
+            let eps = u - Mat2::identity();
+            let area = el.area[i];
+            let state: &mut PlasticState = &mut el.plastic[i];
+            let trial = elastic.stress(&state.elastic_strain(&eps));
+            let (sigma, split) = match self.dt {
+                Some(dt) => {
+                    let principal = if L::NEEDS_PRINCIPAL || self.split_limits.is_some() {
+                        principal_values(&trial)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let s = el.size_factor[i];
+                    let sigma = law.advance(&eps, &trial, principal, dt, s, state);
+                    let split = self
+                        .split_limits
+                        .and_then(|limits| split_check(&trial, principal, s, limits));
+                    (sigma, split)
+                }
+                None => (trial, None),
+            };
+            if self.energy {
+                sums.energy += 0.5 * area * ddot(&sigma, &(eps - state.plastic_strain));
+                if self.dt.is_some() {
+                    sums.dissipation += area * state.dissipation;
+                }
+            }
+            el.rotation[i] = Vec2::new(cs, sn);
+            el.strain[i] = eps;
+            el.stress[i] = sigma;
+            let r = rot(Vec2::new(cs, sn));
+            if let Some((mode, d1, d2)) = split {
+                splits.push(SplitRequest {
+                    element: i as u32,
+                    mode,
+                    directions: (r * d1, r * d2),
+                });
+            }
+            el.gforce[i] -= r * sigma * area;
+        }
+        sums
+    }
+}
+
+/// Adds gravity `m g` to the forces (physical mass: inertia scaling does not change weight) and
+/// returns its power at the current velocities, W/m.
+fn apply_gravity(el: &mut Elements, g: &Vec2, mass_scaling: Real) -> Real {
+    if g.x == 0.0 && g.y == 0.0 {
+        return 0.0;
+    }
+    for i in 0..el.len() {
+        el.force[i] += g * (el.mass[i] / mass_scaling);
+    }
+    gravity_power(el, g, mass_scaling)
+}
+
+/// Power of gravity at the current velocities, W/m.
+pub(super) fn gravity_power(el: &Elements, g: &Vec2, mass_scaling: Real) -> Real {
+    if g.x == 0.0 && g.y == 0.0 {
+        return 0.0;
+    }
+    (0..el.len())
+        .map(|i| (g * (el.mass[i] / mass_scaling)).dot(&el.v[i]))
+        .sum()
+}

@@ -1,0 +1,173 @@
+//! The step, as its stages: forces ([`System::assemble`]), integration
+//! ([`crate::integrator::leapfrog`]), the indenter's motion, the energy ledger, the health check,
+//! and fracture (bonds break, elements split) after the state has advanced.
+
+use super::System;
+use super::forces::{Pass, gravity_power};
+use crate::energy::StepPowers;
+use crate::fracture::{SplitRequest, Topology};
+use crate::integrator::leapfrog;
+use crate::math::Real;
+use crate::status::Halt;
+use std::time::Instant;
+
+impl System {
+    /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`; then the
+    /// failures found at `x_n` are applied.
+    pub fn step(&mut self) -> Result<(), Halt> {
+        let dt = self.time_step();
+        let full = self
+            .steps
+            .is_multiple_of(self.integrator.energy_interval.max(1));
+
+        // Forces at x_n (and this step's failures).
+        let forces = self.assemble(Pass::Step { dt, energy: full });
+
+        // Integration to v_{n+½}, x_{n+1}.
+        let t0 = Instant::now();
+        let kick = leapfrog(&mut self.elements, dt, self.integrator.damping, full);
+        self.timings.elements += t0.elapsed();
+
+        // The ledger: the after-kick halves of the powers at v_{n+½}.
+        let el = &self.elements;
+        let ext_after = self.boundary.load_power(el, self.load_scale)
+            + gravity_power(el, &self.gravity, self.integrator.mass_scaling);
+        let contact_after = self
+            .contacts
+            .as_ref()
+            .map_or(0.0, |c| c.power_on_elements(el));
+        if let Some(ind) = self.indenter.as_mut()
+            && self.contacts.is_some()
+        {
+            ind.advance(dt);
+        }
+        if full {
+            self.ledger.plastic = forces.plastic;
+        }
+        self.ledger.book(
+            dt,
+            StepPowers {
+                kinetic: kick.kinetic,
+                stored: (forces.elements, forces.bonds),
+                ext_before: forces.external_power,
+                ext_after,
+                damp_before: kick.damp_before,
+                damp_after: kick.damp_after,
+                contact_before: forces.contact_power,
+                contact_after,
+                indenter: forces.indenter_power,
+                contact_stored: forces.contact,
+            },
+            full,
+        );
+        self.time += dt;
+        self.steps += 1;
+        if full {
+            self.check_health()?;
+        }
+
+        // Fracture.
+        if let Some(element) = self.apply_failures() {
+            let step = self.steps;
+            return Err(self.classify_degenerate(Halt::MinimumSize { step, element }));
+        }
+        match forces.degenerate {
+            Some((element, det)) => Err(self.classify_degenerate(Halt::Degenerate {
+                step: self.steps,
+                element,
+                det,
+            })),
+            None => Ok(()),
+        }
+    }
+
+    /// Applies the given failures now, as a step applies the ones it finds: breaks `breaks`, then
+    /// splits `splits`. Returns an element that should split but cannot (the degenerate stop), if
+    /// the failure model's stop is enabled. Without a failure model nothing happens.
+    pub fn apply_fracture(&mut self, breaks: &[u32], splits: &[SplitRequest]) -> Option<u32> {
+        self.scratch.breaks.clear();
+        self.scratch.breaks.extend_from_slice(breaks);
+        self.scratch.splits.clear();
+        self.scratch.splits.extend_from_slice(splits);
+        self.apply_failures()
+    }
+
+    /// Applies the failures the last force evaluation found (the scratch lists): breaks bonds,
+    /// splits elements, updates size factors and limits, hands the new faces to contact, books
+    /// the energy that left the bonds as fracture energy, and shrinks the step for smaller
+    /// elements. Returns an element that should split but cannot (the degenerate stop), if the
+    /// stop is enabled.
+    fn apply_failures(&mut self) -> Option<u32> {
+        let failure = self.failure.as_mut()?;
+        let (breaks, splits) = (&self.scratch.breaks, &self.scratch.splits);
+        if breaks.is_empty() && splits.is_empty() {
+            return None;
+        }
+        let before =
+            self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
+        let pb = self.bond_params.penalty_factor * self.law.elastic().young;
+        self.scratch.changed.clear();
+        let topo = Topology {
+            elements: &mut self.elements,
+            bonds: &mut self.bonds,
+            boundary: &mut self.boundary,
+        };
+        let stuck = failure.apply(topo, breaks, splits, pb, &mut self.scratch.changed);
+        failure.assign_limits(&mut self.elements, &mut self.bonds);
+        if let Some(c) = self.contacts.as_mut() {
+            if splits.is_empty() {
+                c.bonds_broken(breaks, &self.bonds);
+            } else {
+                c.rebuild_neighbours(&self.elements, &self.bonds);
+            }
+        }
+        // Energy that left the bonds (broken bonds, re-integrated pieces) is fracture energy.
+        let after = self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
+        self.ledger.fracture += before - after;
+        for k in 0..self.scratch.changed.len() {
+            self.note_new_element(self.scratch.changed[k]);
+        }
+        stuck
+    }
+
+    /// An inverted element, or one that must split but is at the minimum size, is the paper's
+    /// degenerate stop (`stop`), unless the whole solution is blowing up: the energies are
+    /// evaluated now, and growth beyond the divergence bound reports divergence. (An unstable step
+    /// inverts or over-stresses elements within a few steps, before the periodic energy check.)
+    fn classify_degenerate(&mut self, stop: Halt) -> Halt {
+        let step = self.steps;
+        let kinetic: Real = (0..self.elements.len())
+            .map(|i| self.elements.kinetic_energy(i))
+            .sum();
+        let (pe_el, pe_b) = self.compute_forces();
+        let mechanical = kinetic + pe_el + pe_b;
+        let input = self.ledger.initial.unwrap_or(0.0).abs()
+            + (self.ledger.work + self.ledger.indenter_work).abs();
+        if !mechanical.is_finite() {
+            Halt::NonFinite { step }
+        } else if input > 0.0 && mechanical > self.integrator.divergence_growth * input {
+            Halt::EnergyGrowth {
+                step,
+                ratio: mechanical / input,
+            }
+        } else {
+            stop
+        }
+    }
+
+    fn check_health(&self) -> Result<(), Halt> {
+        let e = self.ledger.now;
+        let step = self.steps;
+        if !(e.kinetic.is_finite() && e.mechanical().is_finite()) {
+            return Err(Halt::NonFinite { step });
+        }
+        let input = self.ledger.initial.unwrap_or(0.0).abs() + e.external_work.abs();
+        if input > 0.0 {
+            let ratio = (e.kinetic.abs() + e.elastic_elements + e.elastic_bonds) / input;
+            if ratio > self.integrator.divergence_growth {
+                return Err(Halt::EnergyGrowth { step, ratio });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,150 @@
+//! The stable time step: a safety factor times the critical step `2/ω_max` of undamped
+//! leapfrog, with `ω_max` from power iteration on the assembled system, reduced for local damping
+//! and for elements that splits make smaller than any the estimate saw.
+
+use super::System;
+use super::forces::Pass;
+use crate::element::mask_fixed;
+use crate::integrator::damping_step_factor;
+use crate::math::{Mat2, Real, Vec2, ddot};
+
+impl System {
+    /// Forgets the time step, so it is estimated again (after stiffness changes).
+    pub fn invalidate_time_step(&mut self) {
+        self.dt = None;
+        self.omega_max = None;
+    }
+
+    /// The time step in use, s: the fixed one if given, else `safety · 2/ω_max`, reduced by
+    /// [`damping_step_factor`] for local damping.
+    pub fn time_step(&mut self) -> Real {
+        if let Some(dt) = self.dt {
+            return dt;
+        }
+        self.step_size_measure = (0..self.elements.len())
+            .map(|i| self.elements.step_measure(i))
+            .fold(Real::INFINITY, Real::min);
+        let dt = match self.integrator.time_step {
+            Some(dt) => dt,
+            None => {
+                self.integrator.safety_factor
+                    * self.critical_time_step()
+                    * damping_step_factor(&self.integrator.damping)
+            }
+        };
+        self.dt = Some(dt);
+        dt
+    }
+
+    /// The critical step of undamped leapfrog, `2/ω_max`, s.
+    pub fn critical_time_step(&mut self) -> Real {
+        let w = match self.omega_max {
+            Some(w) => w,
+            None => {
+                let w = self.estimate_max_frequency();
+                self.omega_max = Some(w);
+                w
+            }
+        };
+        if w > 0.0 { 2.0 / w } else { Real::INFINITY }
+    }
+
+    /// Called for each element a split creates or changes: if it is smaller (by `A / longest
+    /// edge`) than any element was when the step was estimated, the step shrinks in proportion
+    /// (the critical step of the bonded assembly scales with the element size).
+    pub(crate) fn note_new_element(&mut self, i: usize) {
+        let m = self.elements.step_measure(i);
+        if let Some(dt) = self.dt.as_mut()
+            && self.integrator.time_step.is_none()
+            && m < self.step_size_measure
+            && self.step_size_measure > 0.0
+        {
+            *dt *= m / self.step_size_measure;
+            self.step_size_measure = m;
+        }
+    }
+
+    /// Highest natural frequency ω_max of the linearised assembly about its reference placement
+    /// (elements, bonds and supports), rad/s, by power iteration on `M⁻¹K` with the Rayleigh
+    /// quotient `vᵀKv / vᵀMv`. Converged to 1e-6 relative or 400 iterations. The quotient approaches
+    /// ω_max² from below; the safety factor covers the rest.
+    ///
+    /// It probes a copy of the elements through the system's own force assembly
+    /// ([`Pass::Stiffness`]); the state is restored afterwards.
+    pub fn estimate_max_frequency(&mut self) -> Real {
+        let n = self.elements.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let probe = self.elements.clone();
+        let saved = std::mem::replace(&mut self.elements, probe);
+        let w = self.power_iteration();
+        self.elements = saved;
+        w
+    }
+
+    /// The power iteration of [`System::estimate_max_frequency`] on `self.elements` (a probe).
+    fn power_iteration(&mut self) -> Real {
+        let n = self.elements.len();
+        // Deterministic, sign-mixed start vector (excites the highest, checkerboard-like modes).
+        let hash = |i: usize, k: usize| -> Real {
+            let x = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                ^ (k as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+            let x = (x ^ (x >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            ((x >> 11) as Real / (1u64 << 53) as Real) - 0.5
+        };
+        let mut vc: Vec<Vec2> = (0..n).map(|i| Vec2::new(hash(i, 0), hash(i, 1))).collect();
+        let mut vf: Vec<Mat2> = (0..n)
+            .map(|i| {
+                Mat2::new(hash(i, 2), hash(i, 3), hash(i, 4), hash(i, 5)) / self.elements.size[i]
+            })
+            .collect();
+        let h_min = self
+            .elements
+            .size
+            .iter()
+            .copied()
+            .fold(Real::INFINITY, Real::min);
+        let mut lambda_old = 0.0;
+        let mut lambda = 0.0;
+        for _ in 0..400 {
+            let el = &mut self.elements;
+            for i in 0..n {
+                mask_fixed(el.fixity[i], &mut vc[i], &mut vf[i]);
+            }
+            let norm2: Real = (0..n)
+                .map(|i| el.mass[i] * vc[i].norm_squared() + ddot(&vf[i], &(vf[i] * el.inertia[i])))
+                .sum();
+            if norm2 <= 0.0 {
+                return 0.0;
+            }
+            let inv = 1.0 / norm2.sqrt();
+            let dmax = (0..n)
+                .map(|i| (vc[i].norm() + vf[i].norm() * el.size[i]) * inv)
+                .fold(0.0, Real::max);
+            let eps = 1e-7 * h_min / dmax;
+            for i in 0..n {
+                vc[i] *= inv;
+                vf[i] *= inv;
+                el.c[i] = el.ref_centroid[i] + vc[i] * eps;
+                el.f[i] = Mat2::identity() + vf[i] * eps;
+            }
+            self.assemble(Pass::Stiffness);
+            let el = &self.elements;
+            let mut rq = 0.0;
+            for i in 0..n {
+                let (fc, g) = (el.force[i], el.gforce[i]);
+                // K v = −f/ε
+                rq -= (vc[i].dot(&fc) + ddot(&vf[i], &g)) / eps;
+                vc[i] = -fc / (el.mass[i] * eps);
+                vf[i] = -(g * el.inertia_inv[i]) / eps;
+            }
+            lambda = rq;
+            if (lambda - lambda_old).abs() <= 1e-6 * lambda.abs() {
+                break;
+            }
+            lambda_old = lambda;
+        }
+        lambda.max(0.0).sqrt()
+    }
+}
