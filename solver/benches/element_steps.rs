@@ -28,8 +28,8 @@ fn block(n: usize) -> System {
     );
     sys.support(|e| e.p0.y == 0.0 && e.p1.y == 0.0, Support::Fixed);
     let stretch = mat2(1.0, 0.0, 0.0, 1.0 + 1e-4);
-    for i in 0..sys.elements.len() {
-        sys.elements
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
             .set_affine(i, &Vec2::zeros(), &stretch, &Vec2::zeros(), &Mat2::zeros());
     }
     sys.time_step();
@@ -40,7 +40,7 @@ fn block(n: usize) -> System {
 #[divan::bench(args = [32, 100, 316], sample_count = 10)]
 fn bonded_block(bencher: divan::Bencher, n: usize) {
     let mut sys = block(n);
-    let elements = sys.elements.len();
+    let elements = sys.elements().len();
     bencher
         .counter(ItemsCount::new(elements * STEPS as usize))
         .bench_local(|| {
@@ -62,7 +62,7 @@ fn paper_scene(bencher: divan::Bencher, density: f64) {
     };
     let sys = sim.system_mut();
     sys.time_step();
-    let elements = sys.elements.len();
+    let elements = sys.elements().len();
     bencher
         .counter(ItemsCount::new(elements * STEPS as usize))
         .bench_local(|| {

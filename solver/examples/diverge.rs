@@ -25,7 +25,7 @@ fn overlap_area(p: &[Vec2], q: &[Vec2]) -> f64 {
 
 /// The pair with the largest overlap relative to the smaller area: (ratio, i, j, bonded).
 fn worst_overlap(sys: &System) -> (f64, usize, usize, bool) {
-    let el = &sys.elements;
+    let el = sys.elements();
     let polys: Vec<Vec<Vec2>> = (0..el.len()).map(|i| el.current_polygon(i)).collect();
     let boxes: Vec<_> = polys.iter().map(|p| aabb(p)).collect();
     let mut worst = (0.0, 0, 0, false);
@@ -36,10 +36,10 @@ fn worst_overlap(sys: &System) -> (f64, usize, usize, bool) {
             }
             let r = overlap_area(&polys[i], &polys[j]) / el.area[i].min(el.area[j]);
             if r > worst.0 {
-                let bonded = (0..sys.bonds.len()).any(|k| {
-                    sys.bonds.state[k] == BondState::Intact
-                        && ((sys.bonds.a[k] as usize, sys.bonds.b[k] as usize) == (i, j)
-                            || (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize) == (j, i))
+                let bonded = (0..sys.bonds().len()).any(|k| {
+                    sys.bonds().state[k] == BondState::Intact
+                        && ((sys.bonds().a[k] as usize, sys.bonds().b[k] as usize) == (i, j)
+                            || (sys.bonds().a[k] as usize, sys.bonds().b[k] as usize) == (j, i))
                 });
                 worst = (r, i, j, bonded);
             }

@@ -37,7 +37,7 @@ fn main() {
                     };
                     let out = sim.run(&mut Silent);
                     let last = out.history.last().copied().unwrap_or_default();
-                    let el = &sim.system().elements;
+                    let el = &sim.system().elements();
                     let softened = (0..el.len()).filter(|&i| el.softened(i)).count();
                     if let Ok(mut r) = results.lock() {
                         r.push((

@@ -41,17 +41,17 @@ fn main() {
             break;
         }
         step += 1;
-        seen.resize(sys.bonds.len(), false);
+        seen.resize(sys.bonds().len(), false);
         for (k, done) in seen.iter_mut().enumerate() {
-            if *done || sys.bonds.state[k] != BondState::Broken {
+            if *done || sys.bonds().state[k] != BondState::Broken {
                 continue;
             }
             *done = true;
             reported += 1;
-            let (a, c) = (sys.bonds.a[k] as usize, sys.bonds.b[k] as usize);
-            let size = sys.elements.size[a].min(sys.elements.size[c]);
-            let factor = 0.5 * (sys.elements.size_factor[a] + sys.elements.size_factor[c]);
-            let x = 0.5 * (sys.elements.ref_centroid[a] + sys.elements.ref_centroid[c]);
+            let (a, c) = (sys.bonds().a[k] as usize, sys.bonds().b[k] as usize);
+            let size = sys.elements().size[a].min(sys.elements().size[c]);
+            let factor = 0.5 * (sys.elements().size_factor[a] + sys.elements().size_factor[c]);
+            let x = 0.5 * (sys.elements().ref_centroid[a] + sys.elements().ref_centroid[c]);
             println!(
                 "t {:.4} s bond {k}: size {:.3} m, s = {:.2}, x − b = {:+.3} m, depth {:.3} m, limits T {:.2} c {:.2} MPa",
                 sys.time(),
@@ -59,8 +59,8 @@ fn main() {
                 factor,
                 x.x - b,
                 top - x.y,
-                sys.bonds.tension_limit[k] / 1e6,
-                sys.bonds.cohesion_limit[k] / 1e6
+                sys.bonds().tension_limit[k] / 1e6,
+                sys.bonds().cohesion_limit[k] / 1e6
             );
             match by_size
                 .iter_mut()

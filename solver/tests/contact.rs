@@ -43,16 +43,16 @@ fn elastic_impact_returns_kinetic_energy() {
         ..ContactParams::default()
     };
     sys.enable_contact(frictionless, None);
-    for i in 0..sys.elements.len() {
-        let v = if sys.elements.ref_centroid[i].x < 1.0 {
+    for i in 0..sys.elements().len() {
+        let v = if sys.elements().ref_centroid[i].x < 1.0 {
             1.0
         } else {
             -1.0
         };
-        sys.elements.v[i] = vec2(v, 0.0);
+        sys.elements_mut().v[i] = vec2(v, 0.0);
     }
-    let ke0: Real = (0..sys.elements.len())
-        .map(|i| sys.elements.kinetic_energy(i))
+    let ke0: Real = (0..sys.elements().len())
+        .map(|i| sys.elements().kinetic_energy(i))
         .sum();
     let mut touched = false;
     let mut steps_apart = 0;
@@ -75,7 +75,7 @@ fn elastic_impact_returns_kinetic_energy() {
     assert!((0.99..=1.01).contains(&ratio), "energy ratio {ratio}");
     assert!(e.contact.abs() < 1e-12 * ke0);
     // The blocks move apart.
-    let vl = sys.elements.v[0].x;
+    let vl = sys.elements().v[0].x;
     assert!(vl < 0.0, "left block still moving right: {vl}");
 }
 
@@ -94,7 +94,7 @@ fn no_force_at_positive_gap() {
         );
         sys.enable_contact(ContactParams::default(), None);
         sys.compute_forces();
-        let f = sys.elements.force[0];
+        let f = sys.elements().force[0];
         if expect_force {
             assert!(f.x < 0.0, "overlap must repel: {f:?}");
         } else {
@@ -123,7 +123,7 @@ fn block_on_slope_slides_at_friction_angle() {
             ..IntegratorParams::default()
         },
     );
-    sys.elements.fixity[0] = FIX_X | FIX_Y;
+    sys.elements_mut().fixity[0] = FIX_X | FIX_Y;
     let phi: Real = 30.0;
     sys.enable_contact(
         ContactParams {
@@ -139,7 +139,7 @@ fn block_on_slope_slides_at_friction_angle() {
     // Settle under vertical gravity.
     sys.gravity = vec2(0.0, -g);
     sys.run(20_000).unwrap();
-    let x0 = sys.elements.c[1].x;
+    let x0 = sys.elements().c[1].x;
     let dt = sys.time_step();
     let ramp_time = 4.0;
     let steps = (ramp_time / dt) as u64;
@@ -150,7 +150,7 @@ fn block_on_slope_slides_at_friction_angle() {
         let theta = theta_max * s as Real / steps as Real;
         sys.gravity = vec2(g * theta.sin(), -g * theta.cos());
         sys.step().unwrap();
-        let moved = sys.elements.c[1].x - x0;
+        let moved = sys.elements().c[1].x - x0;
         if theta.tan() < 0.98 * mu {
             assert!(
                 moved.abs() < 1e-3,
@@ -158,7 +158,7 @@ fn block_on_slope_slides_at_friction_angle() {
                 theta.tan()
             );
         }
-        if onset.is_none() && sys.elements.v[1].x > 1e-3 {
+        if onset.is_none() && sys.elements().v[1].x > 1e-3 {
             onset = Some(theta);
         }
     }

@@ -27,7 +27,7 @@ fn no_size_effect() -> SizeEffect {
 
 /// Sum over elements of (area, mass, momentum, angular momentum about the origin).
 fn totals(sys: &System) -> (Real, Real, Vec2, Real) {
-    let el = &sys.elements;
+    let el = sys.elements();
     let area = el.area.iter().sum();
     let mass = el.mass.iter().sum();
     (area, mass, sys.momentum(), sys.angular_momentum())
@@ -38,8 +38,8 @@ fn totals(sys: &System) -> (Real, Real, Vec2, Real) {
 fn shared_pieces(sys: &System) -> HashMap<[u64; 4], (u32, u32)> {
     let key = |p: Vec2, q: Vec2| [p.x.to_bits(), p.y.to_bits(), q.x.to_bits(), q.y.to_bits()];
     let mut owner = HashMap::new();
-    for i in 0..sys.elements.len() {
-        let p = sys.elements.ref_polygon(i);
+    for i in 0..sys.elements().len() {
+        let p = sys.elements().ref_polygon(i);
         for k in 0..p.len() {
             owner.insert(key(p[k], p[(k + 1) % p.len()]), i as u32);
         }
@@ -73,12 +73,12 @@ fn split_conserves_mass_momentum_and_topology() {
     sys.enable_failure(FailureParams::default(), ICE, no_size_effect());
     let b = mat2(1.001, 2e-4, -3e-4, 0.999);
     let bdot = mat2(0.3, -2.0, 1.5, -0.1);
-    for i in 0..sys.elements.len() {
-        sys.elements
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
             .set_affine(i, &vec2(0.2, -0.1), &b, &vec2(1.0, 0.5), &bdot);
     }
     let before = totals(&sys);
-    let n0 = sys.elements.len();
+    let n0 = sys.elements().len();
     let splits: Vec<SplitRequest> = [(0u32, 0.3), (5, 1.2), (11, 2.0), (17, -0.7)]
         .iter()
         .map(|&(element, a): &(u32, Real)| {
@@ -92,7 +92,7 @@ fn split_conserves_mass_momentum_and_topology() {
         .collect();
     assert_eq!(sys.apply_fracture(&[], &splits), None);
     assert_eq!(
-        sys.elements.len(),
+        sys.elements().len(),
         n0 + splits.len(),
         "every split happened"
     );
@@ -117,17 +117,17 @@ fn split_conserves_mass_momentum_and_topology() {
         before.3,
         after.3
     );
-    for i in 0..sys.elements.len() {
+    for i in 0..sys.elements().len() {
         assert!(
-            geometry::is_convex(sys.elements.ref_polygon(i), 1e-9),
+            geometry::is_convex(sys.elements().ref_polygon(i), 1e-9),
             "element {i} not convex"
         );
     }
     // Topology: bonds ↔ shared pieces, one to one, cracks excepted.
     let shared = shared_pieces(&sys);
     let mut bonded = HashMap::new();
-    for k in 0..sys.bonds.len() {
-        let e = sys.bonds.shared_edge(k);
+    for k in 0..sys.bonds().len() {
+        let e = sys.bonds().shared_edge(k);
         // `shared` keys pieces in the lower-numbered element's order.
         let (p, q) = if e.a < e.b {
             (e.p0, e.p1)
@@ -162,12 +162,12 @@ fn split_conserves_mass_momentum_and_topology() {
         );
     }
     // And the edge indices point at the right polygon edges.
-    for k in 0..sys.bonds.len() {
-        let e = sys.bonds.shared_edge(k);
-        let [ea, eb] = sys.bonds.edge_index[k];
-        let pa = sys.elements.ref_polygon(e.a as usize);
+    for k in 0..sys.bonds().len() {
+        let e = sys.bonds().shared_edge(k);
+        let [ea, eb] = sys.bonds().edge_index[k];
+        let pa = sys.elements().ref_polygon(e.a as usize);
         assert_eq!(pa[ea as usize], e.p0, "bond {k} edge index in a");
-        let pb = sys.elements.ref_polygon(e.b as usize);
+        let pb = sys.elements().ref_polygon(e.b as usize);
         assert_eq!(pb[eb as usize], e.p1, "bond {k} edge index in b");
     }
 }
@@ -198,7 +198,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
     };
     sys.enable_failure(params, ICE, no_size_effect());
     let w = 1.0;
-    let arm = |sys: &System, e: usize, p: Vec2| p - sys.elements.ref_centroid[e];
+    let arm = |sys: &System, e: usize, p: Vec2| p - sys.elements().ref_centroid[e];
     let zero = vec2(0.0, 0.0);
     let loads = [
         (1, arm(&sys, 1, vec2(0.5, 0.4))),
@@ -206,7 +206,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
         (0, arm(&sys, 0, vec2(0.5, 0.2))),
     ];
     for (element, arm) in loads {
-        sys.boundary.loads.push(PointLoad {
+        sys.boundary_mut().loads.push(PointLoad {
             element,
             arm,
             force: zero,
@@ -234,11 +234,11 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
         } else {
             (target * t / ramp, 0.0)
         };
-        sys.boundary.loads[0].force = vec2(0.0, fn_ * w);
-        sys.boundary.loads[1].force = vec2(fs * w, 0.0);
-        sys.boundary.loads[2].force = vec2(-fs * w, 0.0);
+        sys.boundary_mut().loads[0].force = vec2(0.0, fn_ * w);
+        sys.boundary_mut().loads[1].force = vec2(fs * w, 0.0);
+        sys.boundary_mut().loads[2].force = vec2(-fs * w, 0.0);
         sys.step().unwrap();
-        if sys.bonds.state[0] == BondState::Broken {
+        if sys.bonds().state[0] == BondState::Broken {
             return (fn_, fs);
         }
         step += 1;

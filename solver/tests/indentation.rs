@@ -132,7 +132,7 @@ fn run_steps(scene: &Scene, dt: Real, steps: u64) -> StepState {
     StepState {
         momentum: sys.momentum(),
         indenter: sys.contacts().unwrap().indenter().force,
-        reactions: sys.boundary.reactions,
+        reactions: sys.boundary().reactions,
         history: out.history,
     }
 }

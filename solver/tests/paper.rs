@@ -22,7 +22,7 @@ fn paper_scene_fragments_to_a_stop() {
     let scene = Scene::paper(1.0);
     let mut sim = Simulation::new(&scene).unwrap();
     let out = sim.run(&mut Silent);
-    let area: f64 = sim.system().elements.area.iter().sum();
+    let area: f64 = sim.system().elements().area.iter().sum();
     let layer = scene.layer.thickness * scene.layer.half_width;
     assert!(
         (area / layer - 1.0).abs() < 1e-9,

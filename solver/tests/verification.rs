@@ -7,9 +7,7 @@
 use solver::element::{FIX_X, FIX_Y};
 use solver::math::{Mat2, Real, Vec2, mat2, rotation, vec2};
 use solver::mesh::{self, BoundaryEdge};
-use solver::{
-    BondParams, Bonds, Damping, Elastic, Halt, IntegratorParams, Status, Support, System,
-};
+use solver::{BondParams, Damping, Elastic, Halt, IntegratorParams, Status, Support, System};
 
 const ICE: Elastic = Elastic {
     young: 3.5e9,
@@ -57,31 +55,32 @@ fn affine_field_gives_zero_gaps_and_exact_stress() {
     let rot = rotation(0.4);
     let b = rot * (Mat2::identity() + strain);
     let (a, adot) = (vec2(0.7, -1.1), Vec2::zeros());
-    for i in 0..sys.elements.len() {
-        sys.elements.set_affine(i, &a, &b, &adot, &Mat2::zeros());
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
+            .set_affine(i, &a, &b, &adot, &Mat2::zeros());
     }
     sys.compute_forces();
-    for k in 0..sys.bonds.len() {
+    for k in 0..sys.bonds().len() {
         for q in 0..2 {
-            let (g, _) = sys.bonds.gap(k, q, &sys.elements);
-            let h = sys.elements.size[sys.bonds.a[k] as usize];
+            let (g, _) = sys.bonds().gap(k, q, sys.elements());
+            let h = sys.elements().size[sys.bonds().a[k] as usize];
             assert!(g.norm() < 1e-12 * h, "bond {k}: gap {g:?}");
         }
     }
     let expected = ICE.stress(&strain);
-    for i in 0..sys.elements.len() {
-        let err = (sys.elements.stress[i] - expected).norm() / expected.norm();
+    for i in 0..sys.elements().len() {
+        let err = (sys.elements().stress[i] - expected).norm() / expected.norm();
         assert!(err < 1e-9, "element {i}: stress error {err:e}");
     }
 
     let quarter = rotation(std::f64::consts::FRAC_PI_2);
-    for i in 0..sys.elements.len() {
-        sys.elements
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
             .set_affine(i, &a, &quarter, &adot, &Mat2::zeros());
     }
     sys.compute_forces();
-    for i in 0..sys.elements.len() {
-        let s = sys.elements.stress[i].norm();
+    for i in 0..sys.elements().len() {
+        let s = sys.elements().stress[i].norm();
         assert!(
             s < 1e-9 * ICE.young,
             "element {i}: stress {s:e} Pa under rigid rotation"
@@ -122,18 +121,18 @@ fn patch_test_uniform_stress_and_bond_openings() {
     sys.compute_forces();
     let applied = mat2(sx, 0.0, 0.0, sy);
     let mut worst: Real = 0.0;
-    for i in 0..sys.elements.len() {
-        worst = worst.max((sys.elements.global_stress(i) - applied).norm() / applied.norm());
+    for i in 0..sys.elements().len() {
+        worst = worst.max((sys.elements().global_stress(i) - applied).norm() / applied.norm());
     }
     eprintln!("patch test: {steps} steps, worst stress error {worst:.2e}");
     assert!(worst < 1e-6, "stress error {worst:e}");
     let pb = sys.bond_penalty();
-    for k in 0..sys.bonds.len() {
-        let n = -solver::math::perp(&sys.bonds.edge[k]).normalize();
+    for k in 0..sys.bonds().len() {
+        let n = -solver::math::perp(&sys.bonds().edge[k]).normalize();
         let snn = n.dot(&(applied * n));
         for q in 0..2 {
-            let (dn, _) = sys.bonds.opening(k, q, &sys.elements);
-            let expected = snn * sys.bonds.h[k] / pb;
+            let (dn, _) = sys.bonds().opening(k, q, sys.elements());
+            let expected = snn * sys.bonds().h[k] / pb;
             assert!(
                 relative(dn, expected) < 1e-6,
                 "bond {k}: opening {dn:e}, expected {expected:e}"
@@ -177,8 +176,8 @@ fn patch_test_with_hanging_vertices_converges_with_penalty() {
         relax(&mut sys, 1e-22, 2_000_000);
         sys.compute_forces();
         let applied = mat2(1.0e6, 0.0, 0.0, 0.0);
-        let worst = (0..sys.elements.len())
-            .map(|i| (sys.elements.global_stress(i) - applied).norm() / applied.norm())
+        let worst = (0..sys.elements().len())
+            .map(|i| (sys.elements().global_stress(i) - applied).norm() / applied.norm())
             .fold(0.0, Real::max);
         eprintln!("hanging-vertex patch test, p_b = {factor} E: worst stress error {worst:.3e}");
         errors.push(worst);
@@ -246,7 +245,7 @@ fn bar_wave_speed(penalty_factor: Real) -> (Real, Real) {
         ..BondParams::default()
     };
     let mut sys = system(&mesh, bond, IntegratorParams::default());
-    sys.elements.fixity.fill(FIX_Y);
+    sys.elements_mut().fixity.fill(FIX_Y);
     let sigma = 1.0e5;
     sys.load(on_x(0.0), vec2(sigma, 0.0));
     let dt = sys.time_step();
@@ -259,7 +258,7 @@ fn bar_wave_speed(penalty_factor: Real) -> (Real, Real) {
     while arrival[1].is_none() {
         sys.step().unwrap();
         for (r, &e) in receivers.iter().enumerate() {
-            let v = sys.elements.v[e].x;
+            let v = sys.elements().v[e].x;
             if arrival[r].is_none() && v >= half {
                 // Velocities live at half steps: v is at t − dt/2.
                 let frac = (half - prev[r]) / (v - prev[r]);
@@ -268,7 +267,8 @@ fn bar_wave_speed(penalty_factor: Real) -> (Real, Real) {
             prev[r] = v;
         }
     }
-    let dx = sys.elements.ref_centroid[receivers[1]].x - sys.elements.ref_centroid[receivers[0]].x;
+    let dx =
+        sys.elements().ref_centroid[receivers[1]].x - sys.elements().ref_centroid[receivers[0]].x;
     (dx / (arrival[1].unwrap() - arrival[0].unwrap()), dt)
 }
 
@@ -285,7 +285,7 @@ fn confined_compression_apparent_stiffness() {
         ..IntegratorParams::default()
     };
     let mut sys = system(&mesh, BondParams::default(), integ);
-    sys.elements.fixity.fill(FIX_X);
+    sys.elements_mut().fixity.fill(FIX_X);
     sys.support(on_y(0.0), Support::Fixed);
     let sigma = 1.0e6;
     sys.load(on_y(hgt), vec2(0.0, -sigma));
@@ -300,7 +300,7 @@ fn confined_compression_apparent_stiffness() {
         .iter()
         .map(|e| {
             let mid = 0.5 * (e.p0 + e.p1);
-            sys.elements.place(e.element as usize, &mid).y - mid.y
+            sys.elements().place(e.element as usize, &mid).y - mid.y
         })
         .sum::<Real>()
         / top.len() as Real;
@@ -322,8 +322,8 @@ fn vibrating_block(integ: IntegratorParams) -> System {
     let mut sys = system(&mesh, BondParams::default(), integ);
     sys.support(on_y(0.0), Support::Fixed);
     let stretch = mat2(1.0, 0.0, 0.0, 1.0 + 1e-4);
-    for i in 0..sys.elements.len() {
-        sys.elements
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
             .set_affine(i, &Vec2::zeros(), &stretch, &Vec2::zeros(), &Mat2::zeros());
     }
     sys
@@ -388,24 +388,24 @@ fn damped_vibration_balances_energy() {
 fn rigid_motion_conserves_momentum_with_centrifugal_strain_only() {
     let mesh = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 4);
     let mut sys = system(&mesh, BondParams::default(), IntegratorParams::default());
-    sys.bonds = Bonds::default();
+    sys.remove_bonds();
     let omega = 50.0;
     let (vel, centre) = (vec2(3.0, -2.0), vec2(1.0, 1.0));
     let spin = mat2(0.0, -omega, omega, 0.0);
-    for i in 0..sys.elements.len() {
+    for i in 0..sys.elements().len() {
         // x = centre + (X − centre), ẋ = vel + W (X − centre)
         let adot = vel - spin * centre;
-        sys.elements
+        sys.elements_mut()
             .set_affine(i, &Vec2::zeros(), &Mat2::identity(), &adot, &spin);
     }
     let (p0, l0) = (sys.momentum(), sys.angular_momentum());
-    let n = sys.elements.len();
+    let n = sys.elements().len();
     let mut mean = vec![Mat2::zeros(); n];
     let steps = 20_000;
     for _ in 0..steps {
         sys.step().unwrap();
         for (i, m) in mean.iter_mut().enumerate() {
-            *m += sys.elements.stress[i] / steps as Real;
+            *m += sys.elements().stress[i] / steps as Real;
         }
     }
     let (p1, l1) = (sys.momentum(), sys.angular_momentum());
@@ -416,8 +416,8 @@ fn rigid_motion_conserves_momentum_with_centrifugal_strain_only() {
     assert!(relative(l1, l0) < 1e-9, "angular momentum {l0} -> {l1}");
     let mut worst: Real = 0.0;
     for (i, m) in mean.iter().enumerate() {
-        let j_geo = sys.elements.inertia[i] / ICE.density;
-        let expected = j_geo * (omega * omega * ICE.density / sys.elements.area[i]);
+        let j_geo = sys.elements().inertia[i] / ICE.density;
+        let expected = j_geo * (omega * omega * ICE.density / sys.elements().area[i]);
         worst = worst.max((m - expected).norm() / expected.norm());
     }
     eprintln!(
@@ -470,9 +470,9 @@ fn time_step_estimate_is_tight() {
             },
         );
         sys.support(on_y(0.0), Support::Fixed);
-        for i in 0..sys.elements.len() {
+        for i in 0..sys.elements().len() {
             let b = mat2(1.0, 1e-5, 0.0, 1.0 + 1e-4);
-            sys.elements
+            sys.elements_mut()
                 .set_affine(i, &Vec2::zeros(), &b, &Vec2::zeros(), &Mat2::zeros());
         }
         sys

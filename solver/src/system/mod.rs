@@ -46,11 +46,11 @@ struct Scratch {
 #[derive(Clone, Debug)]
 pub struct System {
     /// Element state.
-    pub elements: Elements,
+    pub(crate) elements: Elements,
     /// Bonds on the shared mesh edges.
-    pub bonds: Bonds,
+    pub(crate) bonds: Bonds,
     /// Supports and loads.
-    pub boundary: Boundary,
+    pub(crate) boundary: Boundary,
     /// The mesh's boundary edges, for attaching supports and loads.
     boundary_edges: Vec<BoundaryEdge>,
     /// Constitutive law of the elements.
@@ -151,6 +151,42 @@ impl System {
         failure.configure_bonds(&mut self.bonds);
         failure.assign_limits(&mut self.elements, &mut self.bonds);
         self.failure = Some(failure);
+    }
+
+    /// Element state.
+    pub fn elements(&self) -> &Elements {
+        &self.elements
+    }
+
+    /// Element state, to impose a motion or a constraint (tests, examples). Changing the
+    /// reference geometry or the mass here leaves the time step stale: call
+    /// [`System::invalidate_time_step`].
+    pub fn elements_mut(&mut self) -> &mut Elements {
+        &mut self.elements
+    }
+
+    /// Bonds on the shared mesh edges.
+    pub fn bonds(&self) -> &Bonds {
+        &self.bonds
+    }
+
+    /// Removes every bond (a system of free elements), and forgets the time step.
+    pub fn remove_bonds(&mut self) {
+        self.bonds = Bonds::default();
+        if let Some(c) = self.contacts.as_mut() {
+            c.rebuild_neighbours(&self.elements, &self.bonds);
+        }
+        self.invalidate_time_step();
+    }
+
+    /// Supports and loads, with the reactions of the last force evaluation.
+    pub fn boundary(&self) -> &Boundary {
+        &self.boundary
+    }
+
+    /// Supports and loads, to add or change point loads.
+    pub fn boundary_mut(&mut self) -> &mut Boundary {
+        &mut self.boundary
     }
 
     /// The elastic constants of the elements.
