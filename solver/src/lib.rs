@@ -8,6 +8,23 @@
 //!
 //! Units are SI throughout; quantities are per unit thickness (plane strain). Stresses are
 //! tension-positive unless a doc comment says otherwise.
+//!
+//! Where things live, bottom layer first (a module uses only those above it in this list, except
+//! that parameter types are shared):
+//!
+//! | module | what |
+//! |---|---|
+//! | [`math`], [`validate`] | the scalar, vector and tensor aliases; the parameter error and its check |
+//! | [`geometry`], [`mesh`] | convex polygons, clipping; meshes (quadtree layer, test meshes) |
+//! | [`element`] | the elements' state as a struct of arrays, their kinematics |
+//! | [`material`] | elastic and viscoplastic laws behind [`material::ConstitutiveLaw`] |
+//! | [`bond`], [`boundary`] | the bond law on mesh lines; supports and dead loads |
+//! | [`contact`] | broad phase, detection, force law, history, the contact manager |
+//! | [`indenter`] | the rigid indenter |
+//! | [`strength`], [`fracture`] | the size effect; failure criteria, topology of splits, the failure model |
+//! | [`integrator`], [`energy`] | leapfrog with damping; the energy ledger |
+//! | [`system`] | the assembly and its staged step |
+//! | [`scene`], [`simulation`], [`observer`], [`status`] | one indentation case end to end |
 
 pub mod bond;
 pub mod boundary;

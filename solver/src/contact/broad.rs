@@ -25,7 +25,7 @@ pub struct BroadPhase {
 }
 
 impl BroadPhase {
-    /// A broad phase with the given skin (m); the first call to [`BroadPhase::update`] builds it.
+    /// A broad phase with the given skin (m); the first call to [`BroadPhase::rebuild`] builds it.
     pub fn new(skin: Real) -> Self {
         Self {
             skin,

@@ -1,12 +1,12 @@
 //! The assembled mechanical system: elements, bonds, supports, contact, the indenter, the material
 //! and the failure model, advanced by leapfrog one staged step at a time.
 //!
-//! * [`forces`]: the one force assembly (bonds and supports, loads and gravity, contact, the
+//! * `forces.rs`: the one force assembly (bonds and supports, loads and gravity, contact, the
 //!   element stage with its material law and failure checks), used by the step, by the energy
 //!   check and, linearised, by the stable-step estimate.
-//! * [`step`]: the step as its stages — forces, integration ([`crate::integrator::leapfrog`]),
+//! * `step.rs`: the step as its stages — forces, integration ([`crate::integrator::leapfrog`]),
 //!   the ledger, health, fracture.
-//! * [`time_step`]: the stable step from the highest natural frequency of the assembly.
+//! * `time_step.rs`: the stable step from the highest natural frequency of the assembly.
 
 mod forces;
 mod step;

@@ -70,7 +70,7 @@ impl System {
     /// ω_max² from below; the safety factor covers the rest.
     ///
     /// It probes a copy of the elements through the system's own force assembly
-    /// ([`Pass::Stiffness`]); the state is restored afterwards.
+    /// (the stiffness pass: elements, bonds and supports); the state is restored afterwards.
     pub fn estimate_max_frequency(&mut self) -> Real {
         let n = self.elements.len();
         if n == 0 {
