@@ -8,6 +8,23 @@
 //!
 //! Units are SI throughout; quantities are per unit thickness (plane strain). Stresses are
 //! tension-positive unless a doc comment says otherwise.
+//!
+//! Where things live, bottom layer first (a module uses only those above it in this list, except
+//! that parameter types are shared):
+//!
+//! | module | what |
+//! |---|---|
+//! | [`math`], [`validate`] | the scalar, vector and tensor aliases; the parameter error and its check |
+//! | [`geometry`], [`mesh`] | convex polygons, clipping; meshes (quadtree layer, test meshes) |
+//! | [`element`] | the elements' state as a struct of arrays, their kinematics |
+//! | [`material`] | elastic and viscoplastic laws behind [`material::ConstitutiveLaw`] |
+//! | [`bond`], [`boundary`] | the bond law on mesh lines; supports and dead loads |
+//! | [`contact`] | broad phase, detection, force law, history, the contact manager |
+//! | [`indenter`] | the rigid indenter |
+//! | [`strength`], [`fracture`] | the size effect; failure criteria, topology of splits, the failure model |
+//! | [`integrator`], [`energy`] | leapfrog with damping; the energy ledger |
+//! | [`system`] | the assembly and its staged step |
+//! | [`scene`], [`simulation`], [`observer`], [`status`] | one indentation case end to end |
 
 pub mod bond;
 pub mod boundary;
@@ -16,6 +33,7 @@ pub mod element;
 pub mod energy;
 pub mod fracture;
 pub mod geometry;
+pub mod indenter;
 pub mod integrator;
 pub mod material;
 pub mod math;
@@ -26,15 +44,20 @@ pub mod simulation;
 pub mod status;
 pub mod strength;
 pub mod system;
+pub mod validate;
 
 pub use bond::{BondParams, BondState, Bonds};
 pub use boundary::{Boundary, Support};
 pub use element::{ElementId, Elements};
 pub use energy::Energies;
+pub use fracture::{FailureParams, MeshLine, PeakStrengths};
+pub use indenter::Indenter;
 pub use integrator::{Damping, IntegratorParams};
-pub use material::Elastic;
+pub use material::{Elastic, ElementLaw, Plastic};
 pub use mesh::Mesh;
 pub use scene::Scene;
 pub use simulation::{Outcome, Simulation};
 pub use status::{Halt, Status};
+pub use strength::{SizeEffect, SizeMeasure, SizeStrength};
 pub use system::System;
+pub use validate::InvalidField;

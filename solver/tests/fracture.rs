@@ -4,30 +4,30 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::boundary::PointLoad;
-use solver::fracture::{FailureParams, MeshLine, SplitMode, Strengths};
+use solver::fracture::{FailureParams, MeshLine, PeakStrengths, SplitMode, SplitRequest};
 use solver::geometry;
 use solver::math::{Real, Vec2, mat2, vec2};
 use solver::mesh;
-use solver::strength::{SizeStrength, StrengthSpec};
+use solver::strength::{SizeEffect, SizeStrength};
 use solver::{BondParams, BondState, Damping, Elastic, IntegratorParams, System};
 use std::collections::HashMap;
 
-const ICE: Strengths = Strengths {
+const ICE: PeakStrengths = PeakStrengths {
     cohesion: 1.5e6,
-    friction: std::f64::consts::FRAC_PI_6,
+    friction_rad: std::f64::consts::FRAC_PI_6,
     tension: 0.5e6,
 };
 
-fn no_size_effect() -> StrengthSpec {
-    StrengthSpec {
+fn no_size_effect() -> SizeEffect {
+    SizeEffect {
         curve: SizeStrength::Constant,
-        ..StrengthSpec::default()
+        ..SizeEffect::default()
     }
 }
 
 /// Sum over elements of (area, mass, momentum, angular momentum about the origin).
 fn totals(sys: &System) -> (Real, Real, Vec2, Real) {
-    let el = &sys.elements;
+    let el = sys.elements();
     let area = el.area.iter().sum();
     let mass = el.mass.iter().sum();
     (area, mass, sys.momentum(), sys.angular_momentum())
@@ -38,8 +38,8 @@ fn totals(sys: &System) -> (Real, Real, Vec2, Real) {
 fn shared_pieces(sys: &System) -> HashMap<[u64; 4], (u32, u32)> {
     let key = |p: Vec2, q: Vec2| [p.x.to_bits(), p.y.to_bits(), q.x.to_bits(), q.y.to_bits()];
     let mut owner = HashMap::new();
-    for i in 0..sys.elements.len() {
-        let p = sys.elements.ref_polygon(i);
+    for i in 0..sys.elements().len() {
+        let p = sys.elements().ref_polygon(i);
         for k in 0..p.len() {
             owner.insert(key(p[k], p[(k + 1) % p.len()]), i as u32);
         }
@@ -73,22 +73,26 @@ fn split_conserves_mass_momentum_and_topology() {
     sys.enable_failure(FailureParams::default(), ICE, no_size_effect());
     let b = mat2(1.001, 2e-4, -3e-4, 0.999);
     let bdot = mat2(0.3, -2.0, 1.5, -0.1);
-    for i in 0..sys.elements.len() {
-        sys.elements
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
             .set_affine(i, &vec2(0.2, -0.1), &b, &vec2(1.0, 0.5), &bdot);
     }
     let before = totals(&sys);
-    let n0 = sys.elements.len();
-    let splits: Vec<(u32, SplitMode, Vec2, Vec2)> = [(0u32, 0.3), (5, 1.2), (11, 2.0), (17, -0.7)]
+    let n0 = sys.elements().len();
+    let splits: Vec<SplitRequest> = [(0u32, 0.3), (5, 1.2), (11, 2.0), (17, -0.7)]
         .iter()
-        .map(|&(i, a): &(u32, Real)| {
+        .map(|&(element, a): &(u32, Real)| {
             let d = vec2(a.cos(), a.sin());
-            (i, SplitMode::Shear, d, d)
+            SplitRequest {
+                element,
+                mode: SplitMode::Shear,
+                directions: (d, d),
+            }
         })
         .collect();
     assert_eq!(sys.apply_fracture(&[], &splits), None);
     assert_eq!(
-        sys.elements.len(),
+        sys.elements().len(),
         n0 + splits.len(),
         "every split happened"
     );
@@ -113,17 +117,17 @@ fn split_conserves_mass_momentum_and_topology() {
         before.3,
         after.3
     );
-    for i in 0..sys.elements.len() {
+    for i in 0..sys.elements().len() {
         assert!(
-            geometry::is_convex(sys.elements.ref_polygon(i), 1e-9),
+            geometry::is_convex(sys.elements().ref_polygon(i), 1e-9),
             "element {i} not convex"
         );
     }
     // Topology: bonds ↔ shared pieces, one to one, cracks excepted.
     let shared = shared_pieces(&sys);
     let mut bonded = HashMap::new();
-    for k in 0..sys.bonds.len() {
-        let e = sys.bonds.shared_edge(k);
+    for k in 0..sys.bonds().len() {
+        let e = sys.bonds().shared_edge(k);
         // `shared` keys pieces in the lower-numbered element's order.
         let (p, q) = if e.a < e.b {
             (e.p0, e.p1)
@@ -144,7 +148,7 @@ fn split_conserves_mass_momentum_and_topology() {
     let children: Vec<(u32, u32)> = splits
         .iter()
         .enumerate()
-        .map(|(s, &(i, ..))| (i, (n0 + s) as u32))
+        .map(|(s, r)| (r.element, (n0 + s) as u32))
         .collect();
     for (key, &(a, b)) in &shared {
         let crack = children
@@ -158,12 +162,12 @@ fn split_conserves_mass_momentum_and_topology() {
         );
     }
     // And the edge indices point at the right polygon edges.
-    for k in 0..sys.bonds.len() {
-        let e = sys.bonds.shared_edge(k);
-        let [ea, eb] = sys.bonds.edge_index[k];
-        let pa = sys.elements.ref_polygon(e.a as usize);
+    for k in 0..sys.bonds().len() {
+        let e = sys.bonds().shared_edge(k);
+        let [ea, eb] = sys.bonds().edge_index[k];
+        let pa = sys.elements().ref_polygon(e.a as usize);
         assert_eq!(pa[ea as usize], e.p0, "bond {k} edge index in a");
-        let pb = sys.elements.ref_polygon(e.b as usize);
+        let pb = sys.elements().ref_polygon(e.b as usize);
         assert_eq!(pb[eb as usize], e.p1, "bond {k} edge index in b");
     }
 }
@@ -194,7 +198,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
     };
     sys.enable_failure(params, ICE, no_size_effect());
     let w = 1.0;
-    let arm = |sys: &System, e: usize, p: Vec2| p - sys.elements.ref_centroid[e];
+    let arm = |sys: &System, e: usize, p: Vec2| p - sys.elements().ref_centroid[e];
     let zero = vec2(0.0, 0.0);
     let loads = [
         (1, arm(&sys, 1, vec2(0.5, 0.4))),
@@ -202,7 +206,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
         (0, arm(&sys, 0, vec2(0.5, 0.2))),
     ];
     for (element, arm) in loads {
-        sys.boundary.loads.push(PointLoad {
+        sys.boundary_mut().loads.push(PointLoad {
             element,
             arm,
             force: zero,
@@ -213,7 +217,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
     let target = match (shear_ramp, mesh_line) {
         (true, _) => 10.0e6,
         (false, MeshLine::CutOff) => 2.0 * ICE.tension,
-        (false, MeshLine::MohrCoulomb) => 2.0 * ICE.cohesion / ICE.friction.tan(),
+        (false, MeshLine::MohrCoulomb) => 2.0 * ICE.cohesion / ICE.friction_rad.tan(),
     };
     let settle = (0.3 * ramp / dt) as u64;
     let mut step = 0u64;
@@ -230,11 +234,11 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
         } else {
             (target * t / ramp, 0.0)
         };
-        sys.boundary.loads[0].force = vec2(0.0, fn_ * w);
-        sys.boundary.loads[1].force = vec2(fs * w, 0.0);
-        sys.boundary.loads[2].force = vec2(-fs * w, 0.0);
+        sys.boundary_mut().loads[0].force = vec2(0.0, fn_ * w);
+        sys.boundary_mut().loads[1].force = vec2(fs * w, 0.0);
+        sys.boundary_mut().loads[2].force = vec2(-fs * w, 0.0);
         sys.step().unwrap();
-        if sys.bonds.state[0] == BondState::Broken {
+        if sys.bonds().state[0] == BondState::Broken {
             return (fn_, fs);
         }
         step += 1;
@@ -263,7 +267,7 @@ fn bond_breaks_in_shear_at_coulomb_limit() {
 /// criterion `mesh_line` and asserts that it breaks at `c + μ σ_n` within 1%.
 fn assert_shear_break_at_coulomb_line(sn: Real, mesh_line: MeshLine) {
     let (_, ts) = break_specimen(-sn, true, mesh_line);
-    let expected = ICE.cohesion + ICE.friction.tan() * sn;
+    let expected = ICE.cohesion + ICE.friction_rad.tan() * sn;
     eprintln!(
         "{mesh_line:?}, shear at σ_n = {:+.1} MPa: broke at {:.4} MPa, expected {:.4} MPa",
         sn / 1e6,
@@ -283,7 +287,7 @@ fn assert_shear_break_at_coulomb_line(sn: Real, mesh_line: MeshLine) {
 #[test]
 fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
     let mc = MeshLine::MohrCoulomb;
-    let mu = ICE.friction.tan();
+    let mu = ICE.friction_rad.tan();
     let (tn, _) = break_specimen(0.0, false, mc);
     let apex = ICE.cohesion / mu;
     eprintln!(

@@ -35,8 +35,8 @@
 
 pub use crate::case_dir::{SOLVER_VERSION, canonical, case_hash};
 use serde::{Deserialize, Serialize};
+use solver::InvalidField;
 use solver::Scene;
-use solver::scene::InvalidField;
 use std::path::Path;
 use toml::{Table, Value};
 
