@@ -7,9 +7,9 @@
 //! then reports a divergence halt ([`crate::Halt::NonFinite`] or [`crate::Halt::EnergyGrowth`],
 //! status [`crate::Status::Diverged`]) instead of producing NaN.
 //!
-//! This module holds the parameters and the integrator itself: [`leapfrog`] kicks and drifts every
+//! This module holds the parameters and the integrator itself: [`Leapfrog`] kicks and drifts an
 //! element under the forces the assembly left in its accumulators, with damping and fixity, and
-//! returns the kinetic energy and damping powers the ledger books.
+//! sums the kinetic energy and damping powers the ledger books.
 
 use crate::element::{Elements, mask_fixed};
 use crate::math::{Mat2, Real, Vec2, ddot};
@@ -139,19 +139,31 @@ pub struct KickPowers {
     pub damp_after: Real,
 }
 
-/// One leapfrog step of every element: kick `v_{n+½} = v_{n−½} + Δt M⁻¹ f_n` (with damping) under
-/// the forces in the accumulators `force`/`gforce` (internal forces included), zero the
-/// constrained components, then drift `x_{n+1} = x_n + Δt v_{n+½}`. With `kinetic` it also sums
-/// the product-form kinetic energy.
-pub fn leapfrog(el: &mut Elements, dt: Real, damping: Damping, kinetic: bool) -> KickPowers {
-    let damped = !matches!(damping, Damping::None);
-    let mut out = KickPowers::default();
-    for i in 0..el.len() {
+/// One leapfrog step of one element at a time, with its damping law: kick
+/// `v_{n+½} = v_{n−½} + Δt M⁻¹ f_n` under the forces in the accumulators `force`/`gforce`
+/// (internal forces included), zero the constrained components, then drift
+/// `x_{n+1} = x_n + Δt v_{n+½}`. The element stage of a step calls [`Leapfrog::element`] as soon as
+/// an element's forces are complete, so a step passes over the element arrays once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leapfrog {
+    /// The step, s.
+    pub dt: Real,
+    /// Damping.
+    pub damping: Damping,
+    /// Sum the product-form kinetic energy.
+    pub kinetic: bool,
+}
+
+impl Leapfrog {
+    /// Kicks and drifts element `i`, adding its kinetic energy and damping powers to `out`.
+    #[inline(always)]
+    pub fn element(&self, el: &mut Elements, i: usize, out: &mut KickPowers) {
+        let dt = self.dt;
         let (fc, g) = (el.force[i], el.gforce[i]);
         let (v0, fd0) = (el.v[i], el.fdot[i]);
         let (m, j, jinv) = (el.mass[i], el.inertia[i], el.inertia_inv[i]);
         let inv_m = el.inv_mass[i];
-        let (mut v1, mut fd1) = match damping {
+        let (mut v1, mut fd1) = match self.damping {
             Damping::None => (v0 + fc * (dt * inv_m), fd0 + g * jinv * dt),
             Damping::MassProportional { alpha } => {
                 let (a, b) = (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
@@ -172,14 +184,14 @@ pub fn leapfrog(el: &mut Elements, dt: Real, damping: Damping, kinetic: bool) ->
             }
         };
         mask_fixed(el.fixity[i], &mut v1, &mut fd1);
-        if damped {
+        if !matches!(self.damping, Damping::None) {
             // The damping force is whatever the kick did beyond the undamped forces.
             let dc = (v1 - v0) * (m / dt) - fc;
             let dg = (fd1 - fd0) * j / dt - g;
             out.damp_before += v0.dot(&dc) + ddot(&fd0, &dg);
             out.damp_after += v1.dot(&dc) + ddot(&fd1, &dg);
         }
-        if kinetic {
+        if self.kinetic {
             out.kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
         }
         el.v[i] = v1;
@@ -187,7 +199,15 @@ pub fn leapfrog(el: &mut Elements, dt: Real, damping: Damping, kinetic: bool) ->
         el.c[i] += v1 * dt;
         el.f[i] += fd1 * dt;
     }
-    out
+
+    /// Kicks and drifts every element, in index order.
+    pub fn all(&self, el: &mut Elements) -> KickPowers {
+        let mut out = KickPowers::default();
+        for i in 0..el.len() {
+            self.element(el, i, &mut out);
+        }
+        out
+    }
 }
 
 /// The local-damping reduction of one force component.

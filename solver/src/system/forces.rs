@@ -7,11 +7,15 @@
 //! 2. dead loads and gravity;
 //! 3. contact, with the indenter;
 //! 4. elements: polar decomposition, strain, the material law (advanced only during a step), the
-//!    stored energy, the centroid-failure check, and the internal force `−A R σ'`.
+//!    stored energy, the centroid-failure check, and the internal force `−A R σ'`; during a step
+//!    each element is then kicked and drifted at once ([`crate::integrator::Leapfrog::element`]):
+//!    its forces are complete, and one pass over the element arrays instead of two keeps the
+//!    memory traffic of large systems down.
 
 use super::{MIN_DET_F, System};
 use crate::element::{Elements, rot};
 use crate::fracture::{SplitLimits, SplitRequest, split_check};
+use crate::integrator::{KickPowers, Leapfrog};
 use crate::material::{ConstitutiveLaw, ElementLaw, PlasticState, principal_values};
 use crate::math::{Mat2, Real, Vec2, ddot};
 use std::time::{Duration, Instant};
@@ -31,8 +35,8 @@ pub struct StageTimes {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Pass {
     /// A time step of `dt`: the material advances, bonds and elements are checked for failure
-    /// (if the system has a failure model), contact springs slide, and the stored energies are
-    /// summed only when `energy` is true.
+    /// (if the system has a failure model), contact springs slide, the stored energies are
+    /// summed only when `energy` is true, and every element is integrated to `x_{n+1}`.
     Step {
         /// The step, s.
         dt: Real,
@@ -66,6 +70,8 @@ pub(crate) struct Assembled {
     pub indenter_power: Real,
     /// The first element whose det F fell below [`MIN_DET_F`], with its det F.
     pub degenerate: Option<(u32, Real)>,
+    /// Kinetic energy and damping powers of the integration (a step only).
+    pub kick: KickPowers,
 }
 
 impl System {
@@ -131,6 +137,11 @@ impl System {
             dt,
             energy,
             split_limits,
+            integrate: dt.map(|dt| Leapfrog {
+                dt,
+                damping: self.integrator.damping,
+                kinetic: energy,
+            }),
         };
         let sums = match &self.law {
             ElementLaw::Elastic(law) => stage.run(el, law, &mut self.scratch.splits),
@@ -139,6 +150,7 @@ impl System {
         out.elements = sums.energy;
         out.plastic = sums.dissipation;
         out.degenerate = sums.degenerate;
+        out.kick = sums.kick;
         if dt.is_some() {
             self.timings.elements += t1.elapsed();
         }
@@ -162,6 +174,8 @@ struct ElementStage<'a> {
     energy: bool,
     /// The peak centroid-failure limits, when splits are checked.
     split_limits: Option<&'a SplitLimits>,
+    /// Integrate each element once its forces are complete (a step).
+    integrate: Option<Leapfrog>,
 }
 
 /// Sums of the element stage.
@@ -169,13 +183,15 @@ struct ElementSums {
     energy: Real,
     dissipation: Real,
     degenerate: Option<(u32, Real)>,
+    kick: KickPowers,
 }
 
 impl ElementStage<'_> {
     /// For every element: the polar decomposition `F = R U`, the strain `ε = U − I`, the trial
     /// stress `C : (ε − εp)` and, during a step, the law's update; the stored energy
     /// `½ A σ : (ε − εp)`; the split check on the trial stress (so an element that yields and
-    /// softens in this step can still split); the internal force `G −= A R σ`.
+    /// softens in this step can still split); the internal force `G −= A R σ`; during a step, the
+    /// kick and drift of the element.
     #[inline(always)]
     fn run<L: ConstitutiveLaw>(
         &self,
@@ -188,6 +204,7 @@ impl ElementStage<'_> {
             energy: 0.0,
             dissipation: 0.0,
             degenerate: None,
+            kick: KickPowers::default(),
         };
         for i in 0..el.len() {
             let f = el.f[i];
@@ -236,6 +253,9 @@ impl ElementStage<'_> {
                 });
             }
             el.gforce[i] -= r * sigma * area;
+            if let Some(leapfrog) = &self.integrate {
+                leapfrog.element(el, i, &mut sums.kick);
+            }
         }
         sums
     }

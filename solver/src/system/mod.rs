@@ -4,7 +4,7 @@
 //! * `forces.rs`: the one force assembly (bonds and supports, loads and gravity, contact, the
 //!   element stage with its material law and failure checks), used by the step, by the energy
 //!   check and, linearised, by the stable-step estimate.
-//! * `step.rs`: the step as its stages — forces, integration ([`crate::integrator::leapfrog`]),
+//! * `step.rs`: the step as its stages — forces and integration ([`crate::integrator::Leapfrog`]),
 //!   the ledger, health, fracture.
 //! * `time_step.rs`: the stable step from the highest natural frequency of the assembly.
 

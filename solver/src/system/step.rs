@@ -1,15 +1,14 @@
-//! The step, as its stages: forces ([`System::assemble`]), integration
-//! ([`crate::integrator::leapfrog`]), the indenter's motion, the energy ledger, the health check,
-//! and fracture (bonds break, elements split) after the state has advanced.
+//! The step, as its stages: forces and integration ([`System::assemble`], which kicks and drifts
+//! each element with [`crate::integrator::Leapfrog`] once its forces are complete), the indenter's
+//! motion, the energy ledger, the health check, and fracture (bonds break, elements split) after
+//! the state has advanced.
 
 use super::System;
 use super::forces::{Pass, gravity_power};
 use crate::energy::StepPowers;
 use crate::fracture::{SplitRequest, Topology};
-use crate::integrator::leapfrog;
 use crate::math::Real;
 use crate::status::Halt;
-use std::time::Instant;
 
 impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`; then the
@@ -20,13 +19,9 @@ impl System {
             .steps
             .is_multiple_of(self.integrator.energy_interval.max(1));
 
-        // Forces at x_n (and this step's failures).
+        // Forces at x_n (and this step's failures), and the integration to v_{n+½}, x_{n+1}.
         let forces = self.assemble(Pass::Step { dt, energy: full });
-
-        // Integration to v_{n+½}, x_{n+1}.
-        let t0 = Instant::now();
-        let kick = leapfrog(&mut self.elements, dt, self.integrator.damping, full);
-        self.timings.elements += t0.elapsed();
+        let kick = forces.kick;
 
         // The ledger: the after-kick halves of the powers at v_{n+½}.
         let el = &self.elements;
