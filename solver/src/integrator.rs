@@ -199,15 +199,6 @@ impl Leapfrog {
         el.c[i] += v1 * dt;
         el.f[i] += fd1 * dt;
     }
-
-    /// Kicks and drifts every element, in index order.
-    pub fn all(&self, el: &mut Elements) -> KickPowers {
-        let mut out = KickPowers::default();
-        for i in 0..el.len() {
-            self.element(el, i, &mut out);
-        }
-        out
-    }
 }
 
 /// The local-damping reduction of one force component.

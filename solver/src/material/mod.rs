@@ -118,12 +118,4 @@ impl ElementLaw {
             ElementLaw::ElasticPlastic(l) => &l.elastic,
         }
     }
-
-    /// The plastic law, if any.
-    pub fn plastic(&self) -> Option<&Plastic> {
-        match self {
-            ElementLaw::Elastic(_) => None,
-            ElementLaw::ElasticPlastic(l) => Some(&l.plastic),
-        }
-    }
 }

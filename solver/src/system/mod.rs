@@ -194,11 +194,6 @@ impl System {
         self.law.elastic()
     }
 
-    /// The elements' constitutive law.
-    pub fn law(&self) -> &ElementLaw {
-        &self.law
-    }
-
     /// The integration parameters.
     pub fn integrator(&self) -> &IntegratorParams {
         &self.integrator
