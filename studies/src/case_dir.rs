@@ -126,16 +126,33 @@ pub fn history_csv(rows: &[HistoryRow]) -> String {
     s
 }
 
-/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
+/// Writes `contents` to `path` atomically: a temporary file in the same folder, then a rename.
+/// The temporary name is unique to this process and call (host, process id, counter), so that
+/// two processes writing the same case at once (two nodes over a shared file system) never write
+/// into one temporary file: each rename installs a complete file, and the last one wins.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_default();
+    let name = path
+        .file_name()
+        .map_or("file".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(
+        "{name}.{}-{}-{n}{TMP_SUFFIX}",
+        crate::study::sanitise(host.trim()),
+        std::process::id()
     ));
     std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
     Ok(())
 }
+
+/// The suffix of [`write_atomic`]'s temporary files (a killed writer leaves one behind; it is
+/// never read, and a rerun of the case removes it).
+pub const TMP_SUFFIX: &str = ".tmp";
 
 /// The folder of one case.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -173,9 +190,24 @@ impl CaseDir {
 
     /// Removes what a rerun rewrites, so that a stale summary or frame cannot survive a rerun
     /// that stops part way.
+    /// Temporary files a killed run left are removed too; only those older than a minute, since
+    /// a live writer renames its own within milliseconds.
     pub fn clear_results(&self) {
         let _ = std::fs::remove_file(self.path.join("summary.json"));
         let _ = std::fs::remove_dir_all(self.frames_dir());
+        if let Ok(rd) = std::fs::read_dir(&self.path) {
+            for e in rd.flatten() {
+                let stale = e
+                    .metadata()
+                    .and_then(|m| m.modified())
+                    .ok()
+                    .and_then(|t| t.elapsed().ok())
+                    .is_some_and(|age| age.as_secs() >= 60);
+                if stale && e.file_name().to_string_lossy().ends_with(TMP_SUFFIX) {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
     }
 
     /// Writes one frame as `frames/<stem>.svg` (fragments), `<stem>_stress.svg` (von Mises),

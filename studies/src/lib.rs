@@ -4,7 +4,7 @@
 //! axes over dotted scene paths; expansion gives validated cases with stable ids and content
 //! hashes; the runner ([`runner`]) runs them ([`case`]) on a rayon pool with progress and failure
 //! isolation, each in its folder ([`case_dir`]: the files and the hash-keyed cache), with a typed
-//! status ([`status`]); the results are aggregated with polars ([`results`]) into a report
+//! status ([`status`]), after guards against runaway input ([`guard`]); the results are aggregated with polars ([`results`]) into a report
 //! ([`report`]) of figure sections, one module per figure kind ([`figures`]: check, tables,
 //! SVG), and findings whose numbers are rendered from the results ([`findings`]). Built-in
 //! studies ([`builtin`]) are embedded in the binary `indent`.
@@ -18,11 +18,14 @@ pub mod case_dir;
 pub mod figures;
 pub mod findings;
 pub mod frames;
+pub mod guard;
 pub mod hash;
 pub mod markdown;
+pub mod plan;
 pub mod reference;
 pub mod report;
 pub mod results;
 pub mod runner;
+pub mod slurm;
 pub mod status;
 pub mod study;

@@ -151,24 +151,38 @@ fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
     scene
 }
 
-/// A rough cost estimate to run long cases first: elements grow as density², steps as the end
-/// time over the step, which shrinks with the fine size and the bond stiffness.
+/// The cost estimate that orders the queue (long cases first): element-steps to the end time.
 fn cost(spec: &CaseSpec) -> f64 {
-    let s = &spec.scene;
-    let h = s.quadtree().fine_size();
-    let dt = h
-        * (s.bond.penalty_factor + 1.0).sqrt().recip()
-        * s.numerics.safety_factor
-        * s.numerics.mass_scaling.sqrt();
-    let elements = s.mesh.density * s.mesh.density * s.mesh.fine_zone * s.mesh.fine_zone
-        + (s.layer.thickness * s.layer.half_width).sqrt() / h;
-    elements * s.run.end_time / dt.max(1e-300)
+    crate::plan::estimate(&spec.scene).element_steps
+}
+
+/// Whether each case is in the cache (as [`run_study`] would find it with these options).
+pub fn cached(cases: &[CaseSpec], out: &Path, options: &RunOptions) -> Vec<bool> {
+    cases
+        .iter()
+        .map(|spec| {
+            let frames = scene_to_run(spec, options.frames).run.frames.len();
+            CaseDir::of(out, spec)
+                .cached(spec, frames, options.final_frame)
+                .is_some()
+        })
+        .collect()
 }
 
 /// Runs the cases of `study` into `out/cases/<id>/`, reusing cached ones unless `force`.
 /// `cases` is usually `study.expand()?`, or a subset of it.
 pub fn run_study(
     study: &StudyDef,
+    cases: &[CaseSpec],
+    out: &Path,
+    options: &RunOptions,
+) -> Result<StudyRun> {
+    run_cases(&study.name, cases, out, options)
+}
+
+/// [`run_study`] for a study known by its name only (`indent case run` from a manifest).
+pub fn run_cases(
+    study: &str,
     cases: &[CaseSpec],
     out: &Path,
     options: &RunOptions,
@@ -192,7 +206,8 @@ pub fn run_study(
     }
     let cached = n - todo.len();
     // Longest first: with a shared queue this keeps the last case from running alone.
-    todo.sort_by(|&a, &b| cost(&cases[b]).total_cmp(&cost(&cases[a])));
+    let costs: Vec<f64> = cases.iter().map(cost).collect();
+    todo.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]));
     let display = Display::new(study, options.progress, todo.len(), cached);
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
@@ -238,7 +253,7 @@ fn put(slot: &Mutex<Option<CaseResult>>, r: CaseResult) {
 }
 
 fn run_one(
-    study: &StudyDef,
+    study: &str,
     spec: &CaseSpec,
     out: &Path,
     options: &RunOptions,
@@ -248,7 +263,7 @@ fn run_one(
     let scene = scene_to_run(spec, options.frames);
     let case_options = CaseOptions {
         meta: Some(CaseMeta {
-            study: study.name.clone(),
+            study: study.to_string(),
             id: spec.id.clone(),
             hash: spec.hash.clone(),
         }),
@@ -290,7 +305,7 @@ struct Display {
 }
 
 impl Display {
-    fn new(study: &StudyDef, mode: Progress, todo: usize, cached: usize) -> Self {
+    fn new(study: &str, mode: Progress, todo: usize, cached: usize) -> Self {
         let note = if cached > 0 {
             format!(" ({cached} cached)")
         } else {
@@ -306,7 +321,7 @@ impl Display {
                     )
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),
                 );
-                total.set_prefix(format!("{}{note}", study.name));
+                total.set_prefix(format!("{study}{note}"));
                 total.enable_steady_tick(std::time::Duration::from_millis(250));
                 Self {
                     mode,
@@ -316,7 +331,7 @@ impl Display {
                 }
             }
             Progress::Lines => {
-                eprintln!("{}: {todo} cases to run{note}", study.name);
+                eprintln!("{study}: {todo} cases to run{note}");
                 Self {
                     mode,
                     multi: None,

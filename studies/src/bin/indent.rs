@@ -43,6 +43,8 @@ enum Command {
     ///
     /// Example: indent list
     List(ListArgs),
+    /// Cases of a planned study, one at a time (what a Slurm array task runs).
+    Case(CaseArgs),
     /// Run one indentation case and write history.csv, summary.json, case.toml and frames.
     ///
     /// Examples:
@@ -80,6 +82,116 @@ struct StudyArgs {
     /// No progress output; only the report's path.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    limits: LimitArgs,
+    /// Plan only: expand the study, check every case, print each case's estimated elements and
+    /// cost and the total, and write OUT/manifest.toml (the resolved cases with their hashes).
+    /// Nothing runs.
+    #[arg(long, conflicts_with_all = ["slurm", "collect"])]
+    plan: bool,
+    /// Run the cases as a Slurm job array: write OUT/manifest.toml and OUT/slurm/NAME.sbatch (one
+    /// task per case, or per --chunk cases), and submit it with sbatch if sbatch is here (else
+    /// print the command). Collect the results afterwards with --collect.
+    #[arg(long, conflicts_with = "collect")]
+    slurm: bool,
+    #[command(flatten)]
+    sbatch: SbatchArgs,
+    /// Render the report from the cache only (after a Slurm array): fails, naming them, if
+    /// some cases have not been computed yet.
+    #[arg(long)]
+    collect: bool,
+}
+
+/// The job of `indent study NAME --slurm`.
+#[derive(Args)]
+struct SbatchArgs {
+    /// Slurm partition (default: the cluster's default).
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// Time limit of one task, e.g. 2:00:00 (default: the partition's).
+    #[arg(long, requires = "slurm")]
+    time: Option<String>,
+    /// CPUs per task: cases of a chunk that run at once.
+    #[arg(long, requires = "slurm", default_value_t = 1)]
+    cpus_per_task: usize,
+    /// At most this many array tasks at once.
+    #[arg(long, requires = "slurm")]
+    array_limit: Option<usize>,
+    /// Cases per array task.
+    #[arg(long, requires = "slurm", default_value_t = 1)]
+    chunk: usize,
+    /// Wait for the array to finish (sbatch --wait), then collect and write the report.
+    #[arg(long, requires = "slurm")]
+    wait: bool,
+}
+
+/// The arguments of `indent case`.
+#[derive(Args)]
+struct CaseArgs {
+    #[command(subcommand)]
+    command: CaseCommand,
+}
+
+#[derive(Subcommand)]
+enum CaseCommand {
+    /// Run cases of a manifest (written by `indent study NAME --plan` or `--slurm`) into the
+    /// manifest's folder: OUT/cases/<id>/, the same layout and cache as `indent study`.
+    ///
+    /// Writes are atomic, so tasks on many nodes can share the folder; a case already computed
+    /// is a cache hit. Prints one line per case, `cached` or `ran`. Exit code: 0 every case
+    /// has a result (a diverged case is a result), 1 some case could not run, 2 bad input.
+    ///
+    /// Examples:
+    ///   indent case run --manifest out/smoke/manifest.toml --index 2
+    ///   indent case run --manifest out/smoke/manifest.toml --chunk 4   # in a Slurm array task
+    #[command(verbatim_doc_comment)]
+    Run(CaseRunArgs),
+}
+
+/// The arguments of `indent case run`.
+#[derive(Args)]
+struct CaseRunArgs {
+    /// The manifest (OUT/manifest.toml).
+    #[arg(long)]
+    manifest: PathBuf,
+    /// Task index (default: $SLURM_ARRAY_TASK_ID): runs cases INDEX×CHUNK to INDEX×CHUNK+CHUNK−1.
+    #[arg(long)]
+    index: Option<usize>,
+    /// Cases per task.
+    #[arg(long, default_value_t = 1)]
+    chunk: usize,
+    /// Cases of the chunk run at once.
+    #[arg(long, short, default_value_t = 1)]
+    jobs: usize,
+    /// Recompute cached cases too.
+    #[arg(long)]
+    force: bool,
+    /// No progress lines (the per-case result lines are still printed).
+    #[arg(long)]
+    quiet: bool,
+    /// Refuse a case whose mesh is estimated to have more elements than this.
+    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    max_elements: u64,
+}
+
+/// The guards against runaway input (checked before anything is meshed).
+#[derive(Args, Clone, Copy)]
+struct LimitArgs {
+    /// Refuse a case whose mesh is estimated to have more elements than this.
+    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    max_elements: u64,
+    /// Refuse a study with more cases than this.
+    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_CASES)]
+    max_cases: u64,
+}
+
+impl LimitArgs {
+    fn limits(self) -> studies::guard::Limits {
+        studies::guard::Limits {
+            max_elements: self.max_elements,
+            max_cases: self.max_cases,
+        }
+    }
 }
 
 /// The arguments of `indent list` (none).
@@ -109,6 +221,9 @@ struct RunArgs {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Refuse a scene whose mesh is estimated to have more elements than this.
+    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    max_elements: u64,
 }
 
 fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
@@ -120,6 +235,7 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         density,
         frames,
         quiet,
+        max_elements,
     } = a;
     let (mut sc, name) = match (&scene, &preset) {
         (Some(path), _) => match studies::case::load_scene(path) {
@@ -152,6 +268,16 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
     }
     if let Err(e) = sc.validate() {
         return Ok(bad_input(&format!("{name}: {e}")));
+    }
+    let limits = studies::guard::Limits {
+        max_elements,
+        ..Default::default()
+    };
+    let origin = scene
+        .as_ref()
+        .map_or(name.clone(), |p| p.display().to_string());
+    if let Err(e) = studies::guard::check_scene(&sc, &origin, &limits) {
+        return Ok(bad_input(&e.to_string()));
     }
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&name));
     let bar = if quiet || !std::io::stderr().is_terminal() {
@@ -234,10 +360,17 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
             return Ok(bad_input(&format!("--set {arg}: {e}")));
         }
     }
+    let limits = a.limits.limits();
+    if let Err(e) = studies::guard::check_study(&def, &limits) {
+        return Ok(bad_input(&e.to_string()));
+    }
     let cases = match def.expand() {
         Ok(c) => c,
         Err(e) => return Ok(bad_input(&e.to_string())),
     };
+    if let Err(e) = studies::guard::check_cases(&def, &cases, &limits) {
+        return Ok(bad_input(&e.to_string()));
+    }
     let out = a
         .out
         .clone()
@@ -265,8 +398,6 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         progress,
         ..studies::runner::RunOptions::for_study(&def, jobs, a.frames)
     };
-    let run = studies::runner::run_study(&def, &cases, &out, &options)
-        .with_context(|| format!("running study `{}`", def.name))?;
     let mut command = format!("cargo study {}", a.study);
     for s in &a.set {
         command.push_str(&format!(" --set {s}"));
@@ -274,6 +405,59 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
     if a.frames {
         command.push_str(" --frames");
     }
+    if a.plan || a.slurm {
+        let manifest = studies::plan::Manifest::new(&def, &cases, &options);
+        let path = manifest.write(&out)?;
+        if !a.quiet || a.plan {
+            print_plan(&manifest, &path);
+        }
+        if a.plan {
+            return Ok(ExitCode::SUCCESS);
+        }
+        let mut collect = command.replacen("cargo study", "indent study", 1);
+        if let Some(o) = &a.out {
+            collect.push_str(&format!(" --out {}", o.display()));
+        }
+        collect.push_str(" --collect");
+        match submit(&def.name, &manifest, &path, &out, &a.sbatch, &collect)? {
+            Submitted::Waited => {}
+            Submitted::Later => return Ok(ExitCode::SUCCESS),
+            Submitted::Failed(code) => {
+                eprintln!(
+                    "the array ended with exit code {code}; its logs are in {}",
+                    studies::slurm::dir(&out).display()
+                );
+            }
+        }
+    }
+    if a.collect || a.slurm {
+        let cached = studies::runner::cached(&cases, &out, &options);
+        let missing: Vec<&str> = cases
+            .iter()
+            .zip(&cached)
+            .filter(|(_, c)| !**c)
+            .map(|(c, _)| c.id.as_str())
+            .collect();
+        if !missing.is_empty() {
+            let shown = missing
+                .iter()
+                .take(5)
+                .copied()
+                .collect::<Vec<_>>()
+                .join(", ");
+            let more = if missing.len() > 5 { ", ..." } else { "" };
+            eprintln!(
+                "error: {}: {} of {} cases are not in {} yet ({shown}{more}): wait for the array, resubmit it, or run the study without --collect",
+                def.name,
+                missing.len(),
+                cases.len(),
+                out.join("cases").display()
+            );
+            return Ok(ExitCode::from(1));
+        }
+    }
+    let run = studies::runner::run_study(&def, &cases, &out, &options)
+        .with_context(|| format!("running study `{}`", def.name))?;
     let summary = studies::report::write(
         &def,
         &run,
@@ -315,6 +499,202 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Prints a plan: one line per case with its estimates, the total, and the manifest's path.
+fn print_plan(m: &studies::plan::Manifest, path: &std::path::Path) {
+    let width = m.cases.iter().map(|c| c.id.len()).max().unwrap_or(2).max(2);
+    println!(
+        "{}: {} cases (estimates from the scenes; nothing is meshed)",
+        m.study,
+        m.cases.len()
+    );
+    println!(
+        "  {:>5}  {:width$}  {:>9}  {:>9}  {:>13}  {:>9}",
+        "index", "id", "elements", "steps", "element-steps", "core time"
+    );
+    for c in &m.cases {
+        let e = &c.estimate;
+        println!(
+            "  {:>5}  {:width$}  {:>9}  {:>9.0}  {:>13.3e}  {:>9}",
+            c.index,
+            c.id,
+            e.elements,
+            e.steps,
+            e.element_steps,
+            studies::plan::human_seconds(e.seconds)
+        );
+    }
+    let t = m.total();
+    println!(
+        "total: {} cases, {} elements, {:.3e} element-steps, about {} of one core at {:.1e} element-steps/s (an upper bound: runs may stop early)",
+        m.cases.len(),
+        t.elements,
+        t.element_steps,
+        studies::plan::human_seconds(t.seconds),
+        studies::plan::ASSUMED_RATE
+    );
+    println!("manifest: {}", path.display());
+}
+
+/// What became of a submission.
+enum Submitted {
+    /// The array ran to the end with exit code 0 (`--wait`).
+    Waited,
+    /// Submitted (or the command printed): collect later.
+    Later,
+    /// The array ended with this exit code (`--wait`).
+    Failed(i32),
+}
+
+/// Writes the sbatch script next to the manifest and submits it if sbatch is here.
+fn submit(
+    name: &str,
+    manifest: &studies::plan::Manifest,
+    manifest_path: &std::path::Path,
+    out: &std::path::Path,
+    a: &SbatchArgs,
+    collect: &str,
+) -> anyhow::Result<Submitted> {
+    let dir = studies::slurm::dir(out);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let abs = |p: &std::path::Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let job = studies::slurm::Job {
+        study: name.to_string(),
+        cases: manifest.cases.len(),
+        exe: std::env::current_exe().context("locating the indent binary")?,
+        manifest: abs(manifest_path),
+        log_dir: abs(&dir),
+        workdir: abs(std::path::Path::new(".")),
+        collect: collect.to_string(),
+    };
+    let options = studies::slurm::SbatchOptions {
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+        array_limit: a.array_limit,
+        chunk: a.chunk.max(1),
+    };
+    let script = dir.join(format!("{name}.sbatch"));
+    studies::case_dir::write_atomic(&script, studies::slurm::script(&job, &options).as_bytes())?;
+    println!("sbatch script: {}", script.display());
+    let wait = if a.wait { "--wait " } else { "" };
+    if !studies::slurm::sbatch_available() {
+        println!("sbatch is not available here; on the cluster's login node run:");
+        println!("  sbatch {wait}{}", script.display());
+        println!(
+            "and when the array has finished:
+  {collect}"
+        );
+        return Ok(Submitted::Later);
+    }
+    let mut cmd = std::process::Command::new("sbatch");
+    if a.wait {
+        cmd.arg("--wait");
+    }
+    let status = cmd
+        .arg("--parsable")
+        .arg(&script)
+        .status()
+        .context("running sbatch")?;
+    if !a.wait {
+        if !status.success() {
+            anyhow::bail!("sbatch {} failed with {status}", script.display());
+        }
+        println!(
+            "submitted (job id above); when the array has finished:
+  {collect}"
+        );
+        return Ok(Submitted::Later);
+    }
+    Ok(match status.code() {
+        Some(0) => Submitted::Waited,
+        Some(c) => Submitted::Failed(c),
+        None => Submitted::Failed(-1),
+    })
+}
+
+/// `indent case run`: cases of a manifest, one line each (`cached` or `ran`).
+fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
+    let manifest = match studies::plan::Manifest::read(&a.manifest) {
+        Ok(m) => m,
+        Err(e) => return Ok(bad_input(&e.to_string())),
+    };
+    let index = match a.index {
+        Some(i) => i,
+        None => match std::env::var("SLURM_ARRAY_TASK_ID")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            Some(i) => i,
+            None => {
+                return Ok(bad_input(
+                    "case run: give --index (or run it in a Slurm array task)",
+                ));
+            }
+        },
+    };
+    let chunk = a.chunk.max(1);
+    let first = index * chunk;
+    let last = (first + chunk).min(manifest.cases.len());
+    if first >= manifest.cases.len() {
+        return Ok(bad_input(&format!(
+            "{}: task {index} with --chunk {chunk} starts at case {first}, but the manifest has {} cases",
+            a.manifest.display(),
+            manifest.cases.len()
+        )));
+    }
+    let limits = studies::guard::Limits {
+        max_elements: a.max_elements,
+        ..Default::default()
+    };
+    let mut cases = Vec::new();
+    for i in first..last {
+        let spec = match manifest.case(i, &a.manifest) {
+            Ok(c) => c,
+            Err(e) => return Ok(bad_input(&e.to_string())),
+        };
+        let origin = format!("{}: case {i} `{}`", a.manifest.display(), spec.id);
+        if let Err(e) = studies::guard::check_scene(&spec.scene, &origin, &limits) {
+            return Ok(bad_input(&e.to_string()));
+        }
+        cases.push(spec);
+    }
+    let out = a
+        .manifest
+        .parent()
+        .map_or_else(|| PathBuf::from("."), std::path::Path::to_path_buf);
+    let options = studies::runner::RunOptions {
+        jobs: a.jobs.max(1),
+        force: a.force,
+        frames: manifest.frames,
+        final_frame: manifest.final_frame,
+        progress: if a.quiet {
+            studies::runner::Progress::Quiet
+        } else {
+            studies::runner::Progress::Lines
+        },
+    };
+    let run = studies::runner::run_cases(&manifest.study, &cases, &out, &options)
+        .with_context(|| format!("running cases of {}", a.manifest.display()))?;
+    for r in &run.results {
+        let how = if r.cached { "cached" } else { "ran" };
+        println!(
+            "case {}: {how}: {}",
+            r.spec.index,
+            studies::runner::describe(r)
+        );
+    }
+    let errors = run
+        .results
+        .iter()
+        .filter(|r| r.status == studies::status::CaseStatus::Error)
+        .count();
+    Ok(if errors > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 /// Greedy word wrap.
@@ -373,5 +753,8 @@ fn run() -> anyhow::Result<ExitCode> {
         }
         Command::Run(args) => run_case(args),
         Command::Study(args) => run_study(args),
+        Command::Case(CaseArgs {
+            command: CaseCommand::Run(args),
+        }) => case_run(args),
     }
 }

@@ -1,0 +1,293 @@
+//! Guards against runaway input, checked before anything is meshed or run: a case whose mesh
+//! would have too many elements, and a study with too many cases.
+//!
+//! The element estimate ([`estimate_elements`]) counts the quadtree's leaves from the mesh
+//! parameters without building the mesh: the same refinement rule as
+//! `solver::mesh::quadtree_layer` (a cell splits while larger than `1 + grading·d` lattice units
+//! at its closest point to the fine zone, and clipped slivers split), with two shortcuts that
+//! keep it cheap: a cell inside the fine zone is counted as its area in fine cells at once, and
+//! the count stops as soon as it passes a bound. It leaves out the 2:1 balancing, so it never
+//! overestimates: on the paper's 60 m layer balancing adds at most a few per cent, on a small
+//! layer with clipped slivers at its far sides up to half again (`estimate_matches_the_mesh`
+//! measures both). That is accurate enough for a guard whose limit is a factor 15 above the
+//! finest built-in study, and for cost estimates.
+
+use crate::study::{CaseSpec, StudyDef, format_number};
+use solver::Scene;
+
+/// Default of `--max-elements`: estimated elements of one case's initial mesh.
+///
+/// 300 000 elements (density 180 at B = 1 m on the paper's layer) is 27 times the finest mesh of
+/// the built-in studies (density 32, 11 262 elements). Measured here: 239 000 elements (density
+/// 160) take 10 s to set up and 360 MB, so the limit fits any laptop or node. The stable step
+/// shrinks with the element size, so such a case already runs for days (about 1e12
+/// element-steps to 0.3 s); a larger one is a typing error far more often than an intent.
+pub const DEFAULT_MAX_ELEMENTS: u64 = 300_000;
+
+/// Default of `--max-cases`: cases in one study.
+///
+/// 5 000 cases covers a four-parameter calibration of eight values each (4 096) or a mesh study
+/// over densities, widths and curves many times over; expanding and validating them takes about
+/// a second. At minutes per case it is already a cluster job of days; a million cases (six axes
+/// of ten values) is a mistake.
+pub const DEFAULT_MAX_CASES: u64 = 5_000;
+
+/// The limits of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Largest estimated element count of one case (see [`estimate_elements`]).
+    pub max_elements: u64,
+    /// Largest number of cases of one study.
+    pub max_cases: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_elements: DEFAULT_MAX_ELEMENTS,
+            max_cases: DEFAULT_MAX_CASES,
+        }
+    }
+}
+
+/// Input refused by a guard. The message is one line naming the key, the estimate and the flag
+/// that raises the limit.
+#[derive(Debug, thiserror::Error)]
+pub enum GuardError {
+    /// A case's mesh would be too large.
+    #[error(
+        "{origin}: `mesh.density` = {density} ({scene}) gives {estimate} elements (estimated from the mesh parameters), over the limit of {limit}; raise it with --max-elements"
+    )]
+    Elements {
+        /// The file, study case or scene it came from.
+        origin: String,
+        /// The mesh density (compact form: `1e7`).
+        density: String,
+        /// The other sizes the count depends on (`indenter.width = 1.0 m, layer 60.0 m × 60.0 m`).
+        scene: String,
+        /// The estimate (`more than N` when the count stopped at its bound, ten times the
+        /// limit).
+        estimate: String,
+        /// The limit.
+        limit: u64,
+    },
+    /// A study with too many cases.
+    #[error(
+        "study {origin}: the axes {axes} give {cases} cases, more than the limit of {limit}; raise it with --max-cases"
+    )]
+    Cases {
+        /// The study file.
+        origin: String,
+        /// `key (n) × key (n) ...`.
+        axes: String,
+        /// The number of cases.
+        cases: u128,
+        /// The limit.
+        limit: u64,
+    },
+}
+
+/// Estimated elements of the scene's initial mesh, counted up to `bound`: `Ok(n)` with `n` the
+/// estimate, or `Err(bound)` as soon as the count passes `bound` (the estimate is larger).
+pub fn estimate_elements_bounded(scene: &Scene, bound: u64) -> Result<u64, u64> {
+    let spec = scene.quadtree();
+    let hf = spec.fine_size();
+    // Lattice extent in fine cells; beyond i64 the count is far past any bound.
+    let units = |len: f64| (len / hf).round().max(1.0);
+    let (wf, hf_units) = (units(spec.half_width), units(spec.thickness));
+    if !(wf * hf_units).is_finite() || wf > 1e15 || hf_units > 1e15 {
+        return Err(bound);
+    }
+    let (w, h) = (wf as i64, hf_units as i64);
+    let levels = (w.min(h) / 4).max(1).ilog2();
+    let root = 1_i64 << levels;
+    let mut c = Counter {
+        w,
+        h,
+        fine: spec.fine_zone * spec.density,
+        grading: spec.grading,
+        count: 0,
+        bound,
+    };
+    let mut v = 0;
+    while v < h {
+        let mut x = 0;
+        while x < w {
+            c.refine(x, v, root)?;
+            x += root;
+        }
+        v += root;
+    }
+    Ok(c.count)
+}
+
+/// [`estimate_elements_bounded`] without a bound (it may take long for a huge mesh: prefer the
+/// bounded form for input checks).
+pub fn estimate_elements(scene: &Scene) -> u64 {
+    estimate_elements_bounded(scene, u64::MAX).unwrap_or(u64::MAX)
+}
+
+struct Counter {
+    w: i64,
+    h: i64,
+    fine: f64,
+    grading: f64,
+    count: u64,
+    bound: u64,
+}
+
+impl Counter {
+    fn add(&mut self, n: u64) -> Result<(), u64> {
+        self.count = self.count.saturating_add(n);
+        if self.count > self.bound {
+            Err(self.bound)
+        } else {
+            Ok(())
+        }
+    }
+
+    fn refine(&mut self, x: i64, v: i64, s: i64) -> Result<(), u64> {
+        // Wholly inside the fine zone: every cell splits down to the fine size.
+        if s > 1 && ((x + s) as f64) <= self.fine && ((v + s) as f64) <= self.fine {
+            let n = (self.w - x).min(s) * (self.h - v).min(s);
+            return self.add(n as u64);
+        }
+        let sliver = 2 * (self.w - x).min(s) <= s || 2 * (self.h - v).min(s) <= s;
+        let dx = (x as f64 - self.fine).max(0.0);
+        let dv = (v as f64 - self.fine).max(0.0);
+        let coarse = s as f64 > 1.0 + self.grading * dx.hypot(dv);
+        if s > 1 && (sliver || coarse) {
+            let t = s / 2;
+            for (cx, cv) in [(x, v), (x + t, v), (x, v + t), (x + t, v + t)] {
+                if cx < self.w && cv < self.h {
+                    self.refine(cx, cv, t)?;
+                }
+            }
+            Ok(())
+        } else {
+            self.add(1)
+        }
+    }
+}
+
+/// Refuses a scene whose estimated mesh exceeds `limits.max_elements`; `origin` names it. The
+/// count goes on to ten times the limit (tens of milliseconds at most) so that the message can
+/// say how far over it is.
+pub fn check_scene(scene: &Scene, origin: &str, limits: &Limits) -> Result<u64, GuardError> {
+    let estimate = match estimate_elements_bounded(scene, limits.max_elements.saturating_mul(10)) {
+        Ok(n) if n <= limits.max_elements => return Ok(n),
+        Ok(n) => n.to_string(),
+        Err(bound) => format!("more than {bound}"),
+    };
+    Err(GuardError::Elements {
+        origin: origin.to_string(),
+        density: format_number(scene.mesh.density),
+        scene: format!(
+            "indenter.width = {} m, layer {} m × {} m",
+            format_number(scene.indenter.width),
+            format_number(scene.layer.half_width),
+            format_number(scene.layer.thickness)
+        ),
+        estimate,
+        limit: limits.max_elements,
+    })
+}
+
+/// Refuses a study whose grid has more than `limits.max_cases` cases, before it is expanded.
+pub fn check_study(study: &StudyDef, limits: &Limits) -> Result<(), GuardError> {
+    let cases: u128 = study
+        .dims
+        .iter()
+        .map(|d| d[0].values.len() as u128)
+        .product();
+    if cases > u128::from(limits.max_cases) {
+        let axes = study
+            .dims
+            .iter()
+            .map(|d| {
+                let keys: Vec<&str> = d.iter().map(|a| a.key.as_str()).collect();
+                format!("{} ({})", keys.join(" + "), d[0].values.len())
+            })
+            .collect::<Vec<_>>()
+            .join(" × ");
+        return Err(GuardError::Cases {
+            origin: study.origin.clone(),
+            axes,
+            cases,
+            limit: limits.max_cases,
+        });
+    }
+    Ok(())
+}
+
+/// Checks every case of a study against the element limit; returns each case's estimate.
+pub fn check_cases(
+    study: &StudyDef,
+    cases: &[CaseSpec],
+    limits: &Limits,
+) -> Result<Vec<u64>, GuardError> {
+    cases
+        .iter()
+        .map(|c| {
+            check_scene(
+                &c.scene,
+                &format!("study {}: case `{}`", study.origin, c.id),
+                limits,
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The estimate leaves out the 2:1 balancing only, so it never exceeds the element count of
+    /// the mesh the solver builds. On the paper's 60 m layer it is within 2% of it at several
+    /// densities and widths (measured: exact at density 3, 7.5 and 32, 1.4% low at density 10);
+    /// on a small layer whose clipped slivers at the far sides force balancing it is within
+    /// a factor 1.5 (measured: 531 against 762).
+    #[test]
+    fn estimate_matches_the_mesh() {
+        let mut scenes = Vec::new();
+        for (width, density) in [
+            (1.0, 3.0),
+            (1.0, 10.0),
+            (0.2, 10.0),
+            (0.6, 7.5),
+            (1.0, 32.0),
+        ] {
+            let mut s = Scene::default();
+            s.indenter.width = width;
+            s.mesh.density = density;
+            scenes.push(s);
+        }
+        let paper = scenes.len();
+        let mut small = Scene::default();
+        small.layer.thickness = 15.0;
+        small.layer.half_width = 13.3;
+        small.mesh.density = 3.7;
+        scenes.push(small);
+        for (k, s) in scenes.into_iter().enumerate() {
+            let real = solver::mesh::quadtree_layer(&s.quadtree()).len() as f64;
+            let est = estimate_elements(&s) as f64;
+            let tolerance = if k < paper { 0.98 } else { 1.0 / 1.5 };
+            assert!(
+                est <= real && est >= tolerance * real,
+                "width {} density {}: estimate {est}, mesh {real}",
+                s.indenter.width,
+                s.mesh.density
+            );
+        }
+    }
+
+    /// A runaway density stops at the bound at once instead of counting 1e15 cells.
+    #[test]
+    fn huge_density_stops_at_the_bound() {
+        let mut s = Scene::default();
+        s.mesh.density = 1e7;
+        assert_eq!(estimate_elements_bounded(&s, 1000), Err(1000));
+        s.mesh.density = 1e300;
+        assert_eq!(estimate_elements_bounded(&s, 1000), Err(1000));
+    }
+}
