@@ -12,6 +12,10 @@ reports:
 test:
     cargo test --workspace
 
+# The smoke study as a Slurm job array on a throwaway single-node Slurm (installs slurm-wlm and munge as root; skips otherwise)
+cluster-test:
+    .ci/cluster-test
+
 # Element-steps per second of the solver
 bench:
     cargo bench -p indent-solver --bench element_steps

@@ -192,3 +192,59 @@ fn bad_manifest_input_is_one_line() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("/nonexistent/m.toml"), "{err}");
 }
+
+/// `--slurm` where sbatch is not available writes the manifest and an sbatch script over it (an
+/// array of one task per chunk, with the resources asked for and absolute paths) and prints the
+/// command to submit it and the one to collect.
+#[test]
+fn slurm_writes_the_script_and_prints_the_commands() {
+    let dir = tempdir("slurm");
+    let out = dir.join("out");
+    let out_s = out.to_str().unwrap();
+    let out = std::path::absolute(&out).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_indent"))
+        .args([
+            "study",
+            "smoke",
+            "--out",
+            out_s,
+            "--slurm",
+            "--partition",
+            "short",
+            "--time",
+            "0:10:00",
+            "--chunk",
+            "3",
+            "--cpus-per-task",
+            "2",
+            "--array-limit",
+            "8",
+            "--quiet",
+        ])
+        .env("PATH", "/nonexistent")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}");
+    let script_path = out.join("slurm").join("smoke.sbatch");
+    assert!(stdout.contains("sbatch is not available"), "{stdout}");
+    assert!(
+        stdout.contains(&format!("indent study smoke --out {out_s} --collect")),
+        "{stdout}"
+    );
+    let script = std::fs::read_to_string(&script_path).unwrap();
+    for line in [
+        "#SBATCH --array=0-1%8",
+        "#SBATCH --cpus-per-task=2",
+        "#SBATCH --time=0:10:00",
+        "#SBATCH --partition=short",
+        &format!("#SBATCH --output={}/slurm/%A_%a.out", out.display()),
+        &format!(
+            "case run --manifest {}/manifest.toml --index \"$SLURM_ARRAY_TASK_ID\" --chunk 3",
+            out.display()
+        ),
+    ] {
+        assert!(script.contains(line), "missing {line:?}:\n{script}");
+    }
+    assert!(!out.join("cases").exists(), "--slurm ran something locally");
+}
