@@ -29,7 +29,8 @@ enum Command {
     /// OUT/report/ for a study file or a built-in changed with --set.
     ///
     /// Exit code: 0 all cases ran, 1 some cases diverged or could not run (unless the study
-    /// expects it, as `stability` does), 2 bad input. A degenerate case (an element at the
+    /// expects it, as `stability` does), 2 bad input (including a case whose mesh is estimated
+    /// over --max-elements, or a study over --max-cases). A degenerate case (an element at the
     /// minimum split size, as the paper's runs end) is a result, not a failure.
     ///
     /// Examples:
@@ -37,6 +38,9 @@ enum Command {
     ///   indent study smoke --jobs 1 --quiet
     ///   indent study size-effect --set mesh.density=4 --set run.end_time=0.05
     ///   indent study my-study.toml --out out/my-study --frames
+    ///   indent study calibration --plan
+    ///   indent study calibration --slurm --partition compute --time 1:00:00 --array-limit 50
+    ///   indent study calibration --collect
     #[command(verbatim_doc_comment)]
     Study(StudyArgs),
     /// List the built-in studies (with what each covers) and the scene presets.
