@@ -18,8 +18,8 @@ use solver::Scene;
 /// Default of `--max-elements`: estimated elements of one case's initial mesh.
 ///
 /// 300 000 elements (density 180 at B = 1 m on the paper's layer) is 27 times the finest mesh of
-/// the built-in studies (density 32, 11 262 elements). Measured here: 239 000 elements (density
-/// 160) take 10 s to set up and 360 MB, so the limit fits any laptop or node. The stable step
+/// the built-in studies (density 32, 11 262 elements). Measured here: 299 000 elements (density
+/// 179) take 15 s to set up and 500 MB, so the limit fits any laptop or node. The stable step
 /// shrinks with the element size, so such a case already runs for days (about 1e12
 /// element-steps to 0.3 s); a larger one is a typing error far more often than an intent.
 pub const DEFAULT_MAX_ELEMENTS: u64 = 300_000;
