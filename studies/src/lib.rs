@@ -29,3 +29,4 @@ pub mod runner;
 pub mod slurm;
 pub mod status;
 pub mod study;
+pub mod table_io;
