@@ -29,4 +29,3 @@ pub mod runner;
 pub mod slurm;
 pub mod status;
 pub mod study;
-pub mod table_io;

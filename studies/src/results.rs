@@ -8,7 +8,10 @@ use crate::runner::CaseResult;
 use crate::status::CaseStatus;
 use crate::study::{StudyDef, id_value};
 use anyhow::{Context, Result};
-use polars::prelude::{Column, DataFrame, DataType, IntoLazy, UnionArgs, concat, lit};
+use polars::prelude::{
+    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, IntoLazy, ParquetWriter, SerReader,
+    SerWriter, UnionArgs, concat, lit,
+};
 use std::path::Path;
 use toml::Value;
 
@@ -191,21 +194,30 @@ pub fn histories(results: &[CaseResult]) -> Result<DataFrame> {
         .context("concatenating the case histories")
 }
 
-/// Reads a CSV file with a header, inferring column types as polars does
-/// ([`crate::table_io::read_csv_text`]).
+/// Reads a CSV file with a header.
 pub fn read_csv(path: &Path) -> Result<DataFrame> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    crate::table_io::read_csv_text(&text).with_context(|| format!("reading {}", path.display()))
+    CsvReadOptions::default()
+        .with_has_header(true)
+        .try_into_reader_with_file_path(Some(path.into()))
+        .and_then(|r| r.finish())
+        .with_context(|| format!("reading {}", path.display()))
 }
 
 /// Writes the table as `results.parquet` and `results.csv` in `dir` (atomically).
 pub fn write(df: &DataFrame, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let parquet = crate::table_io::parquet(df).context("encoding results.parquet")?;
+    let mut df = df.clone();
+    let mut parquet = Vec::new();
+    ParquetWriter::new(&mut parquet)
+        .finish(&mut df)
+        .context("encoding results.parquet")?;
     crate::case_dir::write_atomic(&dir.join("results.parquet"), &parquet)?;
-    let csv = crate::table_io::csv(df).context("encoding results.csv")?;
-    crate::case_dir::write_atomic(&dir.join("results.csv"), csv.as_bytes())?;
+    let mut csv = Vec::new();
+    CsvWriter::new(&mut csv)
+        .include_header(true)
+        .finish(&mut df)
+        .context("encoding results.csv")?;
+    crate::case_dir::write_atomic(&dir.join("results.csv"), &csv)?;
     Ok(())
 }
 

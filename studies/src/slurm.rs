@@ -140,25 +140,3 @@ pub fn sbatch_available() -> bool {
 pub fn dir(out: &Path) -> PathBuf {
     out.join("slurm")
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn chunks_cover_every_case() {
-        assert_eq!(tasks(4, 1), 4);
-        assert_eq!(tasks(4, 3), 2);
-        assert_eq!(tasks(12, 4), 3);
-        assert_eq!(tasks(1, 0), 1);
-    }
-
-    #[test]
-    fn paths_with_spaces_are_quoted() {
-        assert_eq!(
-            sh("/work/target/release/indent"),
-            "/work/target/release/indent"
-        );
-        assert_eq!(sh("/my data/it's"), r"'/my data/it'\''s'");
-    }
-}

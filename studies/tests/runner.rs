@@ -98,8 +98,13 @@ fn results_table_is_identical_with_one_and_two_jobs() {
         let out = tempdir(&format!("jobs{jobs}"));
         let run = run_study(&study, &cases, &out, &options(jobs)).unwrap();
         let df = studies::results::table(&study, &run.results).unwrap();
-        let df = studies::results::without_timings(&df);
-        studies::table_io::csv(&df).unwrap()
+        let mut df = studies::results::without_timings(&df);
+        let mut buf = Vec::new();
+        use polars::prelude::SerWriter;
+        polars::prelude::CsvWriter::new(&mut buf)
+            .finish(&mut df)
+            .unwrap();
+        String::from_utf8(buf).unwrap()
     };
     let (one, two) = (csv(1), csv(2));
     assert_eq!(one, two);
@@ -147,34 +152,24 @@ fn diverged_case_is_a_row_not_an_abort() {
 /// results.parquet and results.csv read back as the same table.
 #[test]
 fn parquet_and_csv_hold_the_results_table() {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    use parquet::record::RowAccessor;
+    use polars::prelude::*;
     let out = tempdir("parquet");
     let study = small(SMALL);
     let cases = study.expand().unwrap();
     let run = run_study(&study, &cases[..1], &out, &options(1)).unwrap();
     let df = studies::results::table(&study, &run.results).unwrap();
     studies::results::write(&df, &out).unwrap();
-    let file = std::fs::File::open(out.join("results.parquet")).unwrap();
-    let reader = SerializedFileReader::new(file).unwrap();
-    let meta = reader.metadata().file_metadata();
-    assert_eq!(meta.num_rows(), 1);
-    let names: Vec<String> = meta
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name().to_string())
-        .collect();
-    let df_names: Vec<String> = df
-        .get_column_names()
-        .iter()
-        .map(|n| n.to_string())
-        .collect();
-    assert_eq!(names, df_names);
-    let row = reader.get_row_iter(None).unwrap().next().unwrap().unwrap();
-    let k = names.iter().position(|n| n == "p_peak_mpa").unwrap();
-    let p = row.get_double(k).unwrap();
-    assert_eq!(vec![p], studies::results::f64s(&df, "p_peak_mpa").unwrap());
+    let back = LazyFrame::scan_parquet(
+        PlRefPath::new(out.join("results.parquet").to_str().unwrap()),
+        ScanArgsParquet::default(),
+    )
+    .unwrap()
+    .collect()
+    .unwrap();
+    assert_eq!(back.height(), 1);
+    assert_eq!(back.get_column_names(), df.get_column_names());
     let csv = studies::results::read_csv(&out.join("results.csv")).unwrap();
     assert_eq!(csv.width(), df.width());
+    let p = studies::results::f64s(&back, "p_peak_mpa").unwrap();
+    assert_eq!(p, studies::results::f64s(&df, "p_peak_mpa").unwrap());
 }
