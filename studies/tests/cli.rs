@@ -2,20 +2,12 @@
 //! the file, the key and what was expected, and exit code 2; a good case writes its files.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
+use common::indent;
+
 use std::path::Path;
 use std::process::Command;
-
-fn indent(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_indent"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn scene_file(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
@@ -274,8 +266,5 @@ fn killed_study_resumes() {
 }
 
 fn tempdir(tag: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("indent-cli-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tempdir("cli", tag)
 }

@@ -4,26 +4,15 @@
 //! local run's.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
+use common::indent;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn indent(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_indent"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 fn tempdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("indent-manifest-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tempdir("manifest", tag)
 }
 
 /// Runs every index of the manifest with `indent case run`; returns, per index, whether the case
