@@ -4,13 +4,20 @@
 //!   elastic, vibrating without damping.
 //! * `paper_scene`: the paper's half layer (B = 1 m) at mesh densities 5, 10 and 20, with the
 //!   indenter pressing and contact on.
+//! * `plastic_punch`: the smooth punch on a rate-independent Tresca layer (10 m, no fracture,
+//!   local damping 0.8, 1 m/s, as in `tests/bearing.rs`) at densities 4 and 8, timed after 2 cm of
+//!   penetration, when a plastic zone has formed under the punch and the return mapping runs.
 //!
 //! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
 
 use divan::counter::ItemsCount;
+use solver::material::Mode;
 use solver::math::{Mat2, Vec2, mat2};
-use solver::{BondParams, Elastic, IntegratorParams, Scene, Simulation, Support, System};
+use solver::observer::Silent;
+use solver::{
+    BondParams, Damping, Elastic, IntegratorParams, Scene, Simulation, Status, Support, System,
+};
 
 const STEPS: u64 = 20;
 
@@ -68,6 +75,42 @@ fn paper_scene(bencher: divan::Bencher, density: f64) {
         .bench_local(|| {
             if let Err(h) = sys.run(STEPS) {
                 panic!("paper scene diverged: {h}");
+            }
+        });
+}
+
+/// The Tresca punch at mesh `density`, advanced to 2 cm of penetration before timing.
+#[divan::bench(args = [4.0, 8.0], sample_count = 10)]
+fn plastic_punch(bencher: divan::Bencher, density: f64) {
+    let mut scene = Scene::paper(1.0);
+    scene.model.failure = false;
+    scene.plastic.mode = Mode::RateIndependent;
+    scene.plastic.softening = false;
+    scene.plastic.friction_deg = 0.0;
+    scene.plastic.tension = 1e12;
+    scene.layer.thickness = 10.0;
+    scene.layer.half_width = 10.0;
+    scene.mesh.density = density;
+    scene.numerics.damping = Damping::Local { alpha: 0.8 };
+    scene.indenter.velocity = 1.0;
+    scene.run.collapse_fraction = 0.0;
+    scene.run.end_penetration = Some(0.02);
+    scene.run.end_time = 1.0;
+    let mut sim = match Simulation::new(&scene) {
+        Ok(s) => s,
+        Err(e) => panic!("punch scene invalid: {e}"),
+    };
+    let out = sim.run(&mut Silent);
+    if out.status != Status::Finished {
+        panic!("punch scene stopped before timing: {:?}", out.reason);
+    }
+    let sys = sim.system_mut();
+    let elements = sys.elements().len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            if let Err(h) = sys.run(STEPS) {
+                panic!("punch scene diverged: {h}");
             }
         });
 }
