@@ -222,12 +222,7 @@ impl CaseDir {
     ) -> Result<Vec<PathBuf>> {
         let dir = self.frames_dir();
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let top = frame
-            .polygons
-            .iter()
-            .flatten()
-            .map(|p| p.y)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let top = crate::frames::top(frame);
         let opts = SvgOptions {
             viewport: Some([-6.0 * b, top - 6.0 * b, 6.0 * b, top + 1.0 * b]),
             mirror: true,

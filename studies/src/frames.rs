@@ -72,6 +72,16 @@ pub const VIRIDIS: [Rgb; 9] = [
 /// Diverging blue–white–red map (reversed RdBu-like) for signed fields.
 pub const DIVERGING: [Rgb; 5] = [0x2166ac, 0x67a9cf, 0xf7f7f7, 0xef8a62, 0xb2182b];
 
+/// The highest y of any vertex of a frame (the layer's top surface), m.
+pub fn top(frame: &Frame) -> Real {
+    frame
+        .polygons
+        .iter()
+        .flatten()
+        .map(|p| p.y)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Von Mises stress from the in-plane components `[σxx, σyy, σxy]`:
 /// `sqrt(σxx² − σxx·σyy + σyy² + 3σxy²)`. The out-of-plane σzz (plane strain) is not included.
 pub fn von_mises(s: &[Real; 3]) -> Real {

@@ -29,12 +29,7 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
         {
             for (k, (label, frame, b)) in frames.iter().enumerate() {
                 let area = &panels[row * n as usize + k];
-                let top = frame
-                    .polygons
-                    .iter()
-                    .flatten()
-                    .map(|p| p.y)
-                    .fold(f64::NEG_INFINITY, f64::max);
+                let top = crate::frames::top(frame);
                 let (x0, x1, y0, y1) = (0.0, 5.0 * b, top - 4.0 * b, top + 0.6 * b);
                 let vm_max = frame.stress.iter().map(von_mises).fold(0.0_f64, f64::max) / 1e6;
                 let fragments = frame.fragment.iter().max().map_or(0, |m| m + 1);
