@@ -71,6 +71,72 @@ pub fn polar(f: &Mat2) -> (Real, Real, Mat2) {
     (c, s, Mat2::new(u11, u12, u12, u22))
 }
 
+/// A symmetric positive-definite stretch `U` in the form the logarithmic strain needs: its
+/// eigenvalues and axes, and the factor `β = (ln λ₁ − ln λ₂)/(λ₁ − λ₂)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogStretch {
+    /// Eigenvalues `λ₁ ≥ λ₂` of `U`.
+    pub lambda: [Real; 2],
+    /// `(cos 2θ, sin 2θ)` of the first eigenvector's angle θ.
+    pub axes: (Real, Real),
+    /// `(ln λ₁ − ln λ₂)/(λ₁ − λ₂)`, and `1/λ` where the eigenvalues coincide.
+    pub beta: Real,
+}
+
+/// The logarithmic (Hencky) strain `ln U` of a symmetric stretch `U`, with what
+/// [`LogStretch::biot`] needs to turn a stress conjugate to `ln U` into the one conjugate to `U`.
+///
+/// `ln U = ½ ln(det U) I + β (U − ½ tr U I)`: two logarithms and no trigonometry. Unlike
+/// `U − I`, its trace is `ln det U`, so an isochoric deformation has no volumetric strain at any
+/// size; the Biot strain `U − I` of a simple shear γ has trace ≈ γ²/4, which a plastic flow that
+/// conserves volume turns into spurious elastic compaction. A non-positive eigenvalue (an inverted
+/// element, which the step reports as degenerate) is floored at `1e-12` so the strain stays finite.
+#[inline(always)]
+pub fn log_strain(u: &Mat2) -> (Mat2, LogStretch) {
+    const FLOOR: Real = 1e-12;
+    let m = 0.5 * (u.m11 + u.m22);
+    let dx = 0.5 * (u.m11 - u.m22);
+    let off = 0.5 * (u.m12 + u.m21);
+    let r = (dx * dx + off * off).sqrt();
+    let l1 = (m + r).max(FLOOR);
+    let l2 = (m - r).max(FLOOR);
+    let (axes, beta) = if r > 1e-12 * m.abs() {
+        // ln(λ₁/λ₂) through ln_1p keeps β accurate as the eigenvalues approach each other.
+        ((dx / r, off / r), ((l1 - l2) / l2).ln_1p() / (l1 - l2))
+    } else {
+        ((1.0, 0.0), 1.0 / l1)
+    };
+    let alpha = 0.5 * (l1 * l2).ln();
+    let eps = Mat2::new(alpha + beta * dx, beta * off, beta * off, alpha - beta * dx);
+    (
+        eps,
+        LogStretch {
+            lambda: [l1, l2],
+            axes,
+            beta,
+        },
+    )
+}
+
+impl LogStretch {
+    /// The stress `T` conjugate to `U` (`T : dU = τ : d ln U`) of a symmetric stress `τ`
+    /// conjugate to `ln U` (for an elastic energy of the logarithmic strain, the corotated
+    /// Kirchhoff stress). In the eigenbasis of `U`: `T_ii = τ_ii / λ_i`, `T₁₂ = β τ₁₂`.
+    #[inline(always)]
+    pub fn biot(&self, tau: &Mat2) -> Mat2 {
+        let (c2, s2) = self.axes;
+        let half_diff = 0.5 * (tau.m11 - tau.m22);
+        let p = 0.5 * (tau.m11 + tau.m22);
+        let q = half_diff * c2 + tau.m12 * s2;
+        let s = -half_diff * s2 + tau.m12 * c2;
+        let t1 = (p + q) / self.lambda[0];
+        let t2 = (p - q) / self.lambda[1];
+        let (pp, qq, ss) = (0.5 * (t1 + t2), 0.5 * (t1 - t2), self.beta * s);
+        let t12 = qq * s2 + ss * c2;
+        Mat2::new(pp + qq * c2 - ss * s2, t12, t12, pp - qq * c2 + ss * s2)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +149,38 @@ mod tests {
         let (c, s, u2) = polar(&(r * u));
         assert!((c - 0.7f64.cos()).abs() < 1e-14 && (s - 0.7f64.sin()).abs() < 1e-14);
         assert!((u2 - u).norm() < 1e-14);
+    }
+
+    /// `ln U` matches the spectral definition `Σ ln λᵢ nᵢ⊗nᵢ` to round-off, for a stretch far from
+    /// and one close to isotropic, and its trace is `ln det U`.
+    #[test]
+    fn log_strain_is_the_spectral_logarithm() {
+        for (l1, l2, th) in [(1.4, 0.6, 0.3), (1.0 + 1e-9, 1.0, -1.1), (0.9, 0.9, 0.0)] {
+            let (c, s) = (Real::cos(th), Real::sin(th));
+            let n1 = Vec2::new(c, s);
+            let n2 = Vec2::new(-s, c);
+            let u = outer(&n1, &n1) * l1 + outer(&n2, &n2) * l2;
+            let want = outer(&n1, &n1) * Real::ln(l1) + outer(&n2, &n2) * Real::ln(l2);
+            let (eps, _) = log_strain(&u);
+            assert!((eps - want).norm() < 1e-14, "{eps} vs {want}");
+            assert!((eps.trace() - u.determinant().ln()).abs() < 1e-14);
+        }
+    }
+
+    /// `LogStretch::biot` is the chain rule of `ln U`: for a symmetric τ and a symmetric
+    /// perturbation dU, `T : dU` equals the central difference of `τ : ln U` to 1e-9 relative,
+    /// for distinct and for nearly equal eigenvalues.
+    #[test]
+    fn biot_stress_is_conjugate_to_the_stretch() {
+        let tau = mat2(3.0, -1.2, -1.2, 0.7);
+        let du = mat2(0.3, 0.8, 0.8, -0.5);
+        for u in [mat2(1.3, 0.2, 0.2, 0.8), mat2(1.0, 1e-7, 1e-7, 1.0 + 1e-7)] {
+            let h = 1e-6;
+            let f = |x: &Mat2| ddot(&tau, &log_strain(x).0);
+            let fd = (f(&(u + du * h)) - f(&(u - du * h))) / (2.0 * h);
+            let t = log_strain(&u).1.biot(&tau);
+            let an = ddot(&t, &du);
+            assert!((an - fd).abs() < 1e-9 * an.abs().max(1.0), "{an} vs {fd}");
+        }
     }
 }

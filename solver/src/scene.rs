@@ -65,6 +65,8 @@ pub struct MeshSpec {
     pub fine_zone: Real,
     /// Growth of the element size with distance from the fine zone, − (default: 0.25).
     pub grading: Real,
+    /// The elements made from each quadtree cell (default: `squares`).
+    pub cells: Cells,
 }
 
 impl Default for MeshSpec {
@@ -73,6 +75,30 @@ impl Default for MeshSpec {
             density: 10.0,
             fine_zone: 3.0,
             grading: 0.25,
+            cells: Cells::Squares,
+        }
+    }
+}
+
+/// The elements made from each quadtree cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cells {
+    /// One element per cell: a square, or a pentagon where a finer neighbour leaves a hanging
+    /// vertex.
+    #[default]
+    Squares,
+    /// Each cell fanned from its vertex mean into triangles ([`crate::Mesh::fanned`]): four
+    /// crossed triangles per square, five per pentagon.
+    Crossed,
+}
+
+impl Cells {
+    /// Elements per quadtree cell, at least (4 for crossed squares; pentagons make 5).
+    pub fn per_cell(self) -> u64 {
+        match self {
+            Self::Squares => 1,
+            Self::Crossed => 4,
         }
     }
 }

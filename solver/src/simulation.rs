@@ -8,7 +8,7 @@ use crate::indenter::Indenter;
 use crate::math::{Real, Vec2};
 use crate::mesh::quadtree_layer;
 use crate::observer::{Frame, HistoryRow, Observer};
-use crate::scene::Scene;
+use crate::scene::{Cells, Scene};
 use crate::status::{Halt, Status};
 use crate::system::System;
 use crate::validate::InvalidField;
@@ -91,7 +91,10 @@ impl Simulation {
         scene.validate()?;
         let spec = scene.quadtree();
         let (_, h) = spec.effective_domain();
-        let mesh = quadtree_layer(&spec);
+        let mesh = match scene.mesh.cells {
+            Cells::Squares => quadtree_layer(&spec),
+            Cells::Crossed => quadtree_layer(&spec).fanned(),
+        };
         let mut system = System::new(&mesh, scene.material, scene.bond, scene.numerics);
         let tol = 1e-9 * h;
         system.support(|e| e.p0.y.abs() < tol && e.p1.y.abs() < tol, Support::Fixed);

@@ -111,6 +111,33 @@ impl Mesh {
         (shared, boundary)
     }
 
+    /// Every polygon fanned from its vertex mean into triangles: a square becomes four crossed
+    /// triangles (the mesh of Nagtegaal, Parks & Rice 1974, whose constant-strain triangles can
+    /// form fully plastic mechanisms), a pentagon with a hanging vertex five.
+    ///
+    /// The original vertices keep their indices and are shared exactly, so every original edge
+    /// piece is still an edge of both neighbours; each polygon adds one vertex, its mean, shared
+    /// only by its own triangles. Triangle `k` of polygon `p` is (mean, v_k, v_{k+1}), counter-
+    /// clockwise; triangles are ordered by polygon, then by `k`.
+    pub fn fanned(&self) -> Mesh {
+        let mut vertices = self.vertices.clone();
+        let mut polygons = Vec::with_capacity(4 * self.polygons.len());
+        for poly in &self.polygons {
+            let n = poly.len();
+            let mut mean = Vec2::zeros();
+            for &k in poly {
+                mean += self.vertices[k as usize];
+            }
+            mean /= n as Real;
+            let centre = vertices.len() as u32;
+            vertices.push(mean);
+            for k in 0..n {
+                polygons.push(vec![centre, poly[k], poly[(k + 1) % n]]);
+            }
+        }
+        Mesh { vertices, polygons }
+    }
+
     /// Smallest and largest polygon area, m².
     pub fn area_range(&self) -> (Real, Real) {
         (0..self.len())

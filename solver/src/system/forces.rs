@@ -15,7 +15,7 @@
 use super::{MIN_DET_F, System};
 use crate::element::{Elements, rot};
 use crate::fracture::{SplitLimits, SplitRequest, split_check};
-use crate::integrator::{KickPowers, Leapfrog};
+use crate::integrator::{KickPowers, Leapfrog, StrainMeasure};
 use crate::material::{ConstitutiveLaw, ElementLaw, PlasticState, principal_values};
 use crate::math::{Mat2, Real, Vec2, ddot};
 use std::time::{Duration, Instant};
@@ -143,9 +143,18 @@ impl System {
                 kinetic: energy,
             }),
         };
-        let sums = match &self.law {
-            ElementLaw::Elastic(law) => stage.run(el, law, &mut self.scratch.splits),
-            ElementLaw::ElasticPlastic(law) => stage.run(el, law, &mut self.scratch.splits),
+        let splits = &mut self.scratch.splits;
+        let sums = match (&self.law, self.integrator.strain) {
+            (ElementLaw::Elastic(law), StrainMeasure::Log) => stage.run::<_, true>(el, law, splits),
+            (ElementLaw::Elastic(law), StrainMeasure::Biot) => {
+                stage.run::<_, false>(el, law, splits)
+            }
+            (ElementLaw::ElasticPlastic(law), StrainMeasure::Log) => {
+                stage.run::<_, true>(el, law, splits)
+            }
+            (ElementLaw::ElasticPlastic(law), StrainMeasure::Biot) => {
+                stage.run::<_, false>(el, law, splits)
+            }
         };
         out.elements = sums.energy;
         out.plastic = sums.dissipation;
@@ -187,13 +196,15 @@ struct ElementSums {
 }
 
 impl ElementStage<'_> {
-    /// For every element: the polar decomposition `F = R U`, the strain `ε = U − I`, the trial
-    /// stress `C : (ε − εp)` and, during a step, the law's update; the stored energy
+    /// For every element: the polar decomposition `F = R U`, the strain `ε` (`ln U` if `LOG`, else
+    /// `U − I`), the trial stress `C : (ε − εp)` and, during a step, the law's update; the stored energy
     /// `½ A σ : (ε − εp)`; the split check on the trial stress (so an element that yields and
-    /// softens in this step can still split); the internal force `G −= A R σ`; during a step, the
+    /// softens in this step can still split); the internal force `G −= A R T`, with `T` the stress
+    /// conjugate to `U` (σ itself for `U − I`, [`crate::math::LogStretch::biot`] of it for `ln U`,
+    /// where σ is the corotated Kirchhoff stress); during a step, the
     /// kick and drift of the element.
     #[inline(always)]
-    fn run<L: ConstitutiveLaw>(
+    fn run<L: ConstitutiveLaw, const LOG: bool>(
         &self,
         el: &mut Elements,
         law: &L,
@@ -215,7 +226,12 @@ impl ElementStage<'_> {
                 }
             }
             let (cs, sn, u) = crate::math::polar(&f);
-            let eps = u - Mat2::identity();
+            let (eps, stretch) = if LOG {
+                let (eps, stretch) = crate::math::log_strain(&u);
+                (eps, Some(stretch))
+            } else {
+                (u - Mat2::identity(), None)
+            };
             let area = el.area[i];
             let state: &mut PlasticState = &mut el.plastic[i];
             let trial = elastic.stress(&state.elastic_strain(&eps));
@@ -252,7 +268,12 @@ impl ElementStage<'_> {
                     directions: (r * d1, r * d2),
                 });
             }
-            el.gforce[i] -= r * sigma * area;
+            // The force is the energy's derivative with respect to F: the stress conjugate to U.
+            let conjugate = match &stretch {
+                Some(stretch) => stretch.biot(&sigma),
+                None => sigma,
+            };
+            el.gforce[i] -= r * conjugate * area;
             if let Some(leapfrog) = &self.integrate {
                 leapfrog.element(el, i, &mut sums.kick);
             }
