@@ -5,10 +5,11 @@
 //! `cargo run --release -p indent-solver --example punch -- phi=0 density=4 cells=crossed`
 //!
 //! Keys (defaults in brackets): `phi` friction angle, degrees [0]; `density` [4]; `cells`
-//! squares|crossed [crossed]; `penalty` bond penalty / E [50]; `layer` thickness and half-width, m
+//! squares|crossed|mixed [crossed]; `penalty` bond penalty / E [50]; `layer` thickness and half-width, m
 //! [10]; `depth` final penetration, m [0.1]; `speed` m/s [1]; `alpha` local damping [0.8];
 //! `every` print interval, m [0.005]; `stiffness` indenter contact penalty, Pa [1e10]; `young` factor on E [1];
-//! `strain` log|biot [log].
+//! `strain` log|biot [log]; `rough` 1 keeps the scene's frictional, cohesive
+//! contact [0: smooth].
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::material::Mode;
@@ -27,6 +28,7 @@ fn main() {
     let mut stiffness = 1e10;
     let mut young_scale = 1.0;
     let mut strain = solver::StrainMeasure::Log;
+    let mut rough = false;
     for arg in std::env::args().skip(1) {
         let (k, v) = arg.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -37,6 +39,7 @@ fn main() {
                 cells = match v {
                     "squares" => Cells::Squares,
                     "crossed" => Cells::Crossed,
+                    "mixed" => Cells::Mixed,
                     _ => panic!("cells: squares or crossed"),
                 }
             }
@@ -48,6 +51,7 @@ fn main() {
             "every" => every = x(),
             "stiffness" => stiffness = x(),
             "young" => young_scale = x(),
+            "rough" => rough = x() != 0.0,
             "strain" => {
                 strain = match v {
                     "log" => solver::StrainMeasure::Log,
@@ -78,6 +82,11 @@ fn main() {
     s.indenter.stiffness = stiffness;
     s.material.young *= young_scale;
     s.numerics.strain = strain;
+    if !rough {
+        // A smooth punch: no friction and no adhesion on the indenter (nor between faces).
+        s.contact.friction_deg = 0.0;
+        s.contact.cohesion = 0.0;
+    }
     s.numerics.damping = Damping::Local { alpha };
     s.indenter.velocity = speed;
     s.run.collapse_fraction = 0.0;

@@ -29,6 +29,10 @@ impl ElementId {
     }
 }
 
+/// Most elements in one mixing cell (a 2:1 quadtree cell with a hanging vertex on every side,
+/// fanned, makes eight triangles).
+pub const MAX_CELL: usize = 8;
+
 /// Kinematic constraint of a whole element: `FIX_X` keeps the x coordinate of every material point
 /// (c_x, F_11, F_12 do not move), `FIX_Y` likewise in y. Used for one-dimensional strain states.
 pub type Fixity = u8;
@@ -81,6 +85,10 @@ pub struct Elements {
     pub inertia_inv: Vec<Mat2>,
     /// Kinematic constraint flags.
     pub fixity: Vec<Fixity>,
+    /// Mixing cell: consecutive elements with the same value share their volumetric strain and
+    /// mean pressure (the mixed discretisation of crossed triangles; see
+    /// [`Elements::set_cells`]). An element alone in its cell has its own index.
+    pub cell: Vec<u32>,
 
     // --- kinematic state ---
     /// Centroid position c, m.
@@ -139,6 +147,7 @@ impl Elements {
         self.inertia_inv
             .push(j.try_inverse().unwrap_or_else(Mat2::zeros));
         self.fixity.push(FREE);
+        self.cell.push(id.0);
         self.c.push(props.centroid);
         self.v.push(Vec2::zeros());
         self.f.push(Mat2::identity());
@@ -182,6 +191,45 @@ impl Elements {
         self.size_factor[to] = self.size_factor[from];
         self.plastic[to] = self.plastic[from];
         self.fixity[to] = self.fixity[from];
+    }
+
+    /// Groups consecutive elements into mixing cells: `sizes` lists the number of elements of
+    /// each cell in order (summing to the element count; each at most [`MAX_CELL`]). A cell of
+    /// one element is unmixed.
+    ///
+    /// # Panics
+    /// If the sizes do not cover the elements or one is 0 or above [`MAX_CELL`].
+    pub fn set_cells(&mut self, sizes: &[usize]) {
+        assert_eq!(
+            sizes.iter().sum::<usize>(),
+            self.len(),
+            "cells must cover the elements"
+        );
+        let mut i = 0;
+        for &n in sizes {
+            assert!((1..=MAX_CELL).contains(&n), "a cell of {n} elements");
+            for k in i..i + n {
+                self.cell[k] = i as u32;
+            }
+            i += n;
+        }
+    }
+
+    /// Dissolves the mixing cell of element `i` (when a bond inside it breaks or one of its
+    /// elements splits, the cell is no longer one body): every element of it becomes its own cell.
+    pub fn unmix(&mut self, i: usize) {
+        let id = self.cell[i];
+        let mut lo = i;
+        while lo > 0 && self.cell[lo - 1] == id {
+            lo -= 1;
+        }
+        let mut hi = i + 1;
+        while hi < self.len() && self.cell[hi] == id {
+            hi += 1;
+        }
+        for k in lo..hi {
+            self.cell[k] = k as u32;
+        }
     }
 
     /// Number of elements.

@@ -41,15 +41,16 @@ pub enum Damping {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum StrainMeasure {
-    /// Logarithmic (Hencky) strain `ln U` (default). Its trace is `ln det F`, so plastic flow that
+    /// Logarithmic (Hencky) strain `ln U`. Its trace is `ln det F`, so plastic flow that
     /// conserves volume does so at any strain, and the elastic energy `½ εe : C : εe` of
-    /// `εe = ln U − εp` is exact hyperelasticity for elastic runs.
-    #[default]
+    /// `εe = ln U − εp` is exact hyperelasticity for elastic runs. Use it with plastic flow.
     Log,
-    /// Biot strain `U − I`: the small-strain measure, cheaper by two logarithms per element. Under
+    /// Biot strain `U − I` (default, so that results computed before `log` existed stand): the
+    /// small-strain measure, cheaper by two logarithms per element. Under
     /// large plastic shear it compacts: a simple shear γ has `tr(U − I) ≈ γ²/4`, which isochoric
     /// plastic flow leaves as elastic strain, so strongly sheared elements lose area (5% at an
     /// equivalent plastic strain of 0.2–0.4 under the Tresca punch) and limit loads fall.
+    #[default]
     Biot,
 }
 
@@ -72,7 +73,7 @@ pub struct IntegratorParams {
     /// Steps between energy evaluations and health checks (default: 10). The ledger stays exact:
     /// work and dissipation accumulate every step; stored and kinetic energy are state functions.
     pub energy_interval: u64,
-    /// The strain measure of the element law (default: `log`).
+    /// The strain measure of the element law (default: `biot`).
     pub strain: StrainMeasure,
 }
 
@@ -85,7 +86,7 @@ impl Default for IntegratorParams {
             time_step: None,
             divergence_growth: 10.0,
             energy_interval: 10,
-            strain: StrainMeasure::Log,
+            strain: StrainMeasure::Biot,
         }
     }
 }

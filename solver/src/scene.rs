@@ -67,6 +67,10 @@ pub struct MeshSpec {
     pub grading: Real,
     /// The elements made from each quadtree cell (default: `squares`).
     pub cells: Cells,
+    /// For `crossed` and `mixed` cells: each fan vertex is moved from the cell's vertex mean by up
+    /// to this fraction of the cell size in x and in y, pseudo-randomly but reproducibly, so that
+    /// not every triangle edge lies at 0°, 45° or 90° (default: 0; at most 0.25).
+    pub jitter: Real,
 }
 
 impl Default for MeshSpec {
@@ -76,6 +80,7 @@ impl Default for MeshSpec {
             fine_zone: 3.0,
             grading: 0.25,
             cells: Cells::Squares,
+            jitter: 0.0,
         }
     }
 }
@@ -91,6 +96,11 @@ pub enum Cells {
     /// Each cell fanned from its vertex mean into triangles ([`crate::Mesh::fanned`]): four
     /// crossed triangles per square, five per pentagon.
     Crossed,
+    /// Crossed triangles with the mixed discretisation of Marti & Cundall (1982): the triangles
+    /// of a cell share the cell's mean volumetric strain and mean pressure, each keeps its own
+    /// deviatoric strain ([`crate::Elements::set_cells`]). A crack through a cell or a split
+    /// dissolves it.
+    Mixed,
 }
 
 impl Cells {
@@ -98,7 +108,7 @@ impl Cells {
     pub fn per_cell(self) -> u64 {
         match self {
             Self::Squares => 1,
-            Self::Crossed => 4,
+            Self::Crossed | Self::Mixed => 4,
         }
     }
 }
@@ -299,6 +309,12 @@ impl Scene {
             };
             InvalidField { field, ..e }
         })?;
+        check(
+            "mesh.jitter",
+            self.mesh.jitter,
+            |v| (0.0..=0.25).contains(&v),
+            "a fraction of the cell size in [0, 0.25]",
+        )?;
         self.numerics.validate().map_err(|e| e.within("numerics"))?;
         check(
             "run.end_time",

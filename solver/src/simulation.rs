@@ -91,11 +91,16 @@ impl Simulation {
         scene.validate()?;
         let spec = scene.quadtree();
         let (_, h) = spec.effective_domain();
+        let cells = quadtree_layer(&spec);
         let mesh = match scene.mesh.cells {
-            Cells::Squares => quadtree_layer(&spec),
-            Cells::Crossed => quadtree_layer(&spec).fanned(),
+            Cells::Squares => cells.clone(),
+            Cells::Crossed | Cells::Mixed => cells.fanned_jittered(scene.mesh.jitter),
         };
         let mut system = System::new(&mesh, scene.material, scene.bond, scene.numerics);
+        if scene.mesh.cells == Cells::Mixed {
+            let sizes: Vec<usize> = cells.polygons.iter().map(Vec::len).collect();
+            system.elements_mut().set_cells(&sizes);
+        }
         let tol = 1e-9 * h;
         system.support(|e| e.p0.y.abs() < tol && e.p1.y.abs() < tol, Support::Fixed);
         system.support(

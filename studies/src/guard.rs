@@ -90,6 +90,19 @@ pub enum GuardError {
 /// Estimated elements of the scene's initial mesh, counted up to `bound`: `Ok(n)` with `n` the
 /// estimate, or `Err(bound)` as soon as the count passes `bound` (the estimate is larger).
 pub fn estimate_elements_bounded(scene: &Scene, bound: u64) -> Result<u64, u64> {
+    // Triangulated cells make at least `per_cell` elements each (pentagons one more).
+    let per_cell = scene.mesh.cells.per_cell();
+    let cells = count_cells(scene, bound / per_cell + 1)?;
+    let elements = cells.saturating_mul(per_cell);
+    if elements > bound {
+        Err(bound)
+    } else {
+        Ok(elements)
+    }
+}
+
+/// Quadtree cells of the scene's mesh, counted up to `bound`.
+fn count_cells(scene: &Scene, bound: u64) -> Result<u64, u64> {
     let spec = scene.quadtree();
     let hf = spec.fine_size();
     // Lattice extent in fine cells; beyond i64 the count is far past any bound.

@@ -218,11 +218,17 @@ impl Failure {
     ) -> Option<u32> {
         for &k in breaks {
             topo.bonds.state[k as usize] = BondState::Broken;
+            // A crack through a mixing cell: its elements no longer deform as one body.
+            let (a, b) = (topo.bonds.a[k as usize], topo.bonds.b[k as usize]);
+            if topo.elements.cell[a as usize] == topo.elements.cell[b as usize] {
+                topo.elements.unmix(a as usize);
+            }
         }
         let mut stuck = None;
         self.counts.bonds_broken += breaks.len() as u64;
         for s in splits {
             let i = s.element as usize;
+            topo.elements.unmix(i);
             match topo.split_element(i, s.directions, &self.guards, ground_penalty) {
                 Some(j) => {
                     changed.extend([i, j]);

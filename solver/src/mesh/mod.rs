@@ -120,6 +120,14 @@ impl Mesh {
     /// only by its own triangles. Triangle `k` of polygon `p` is (mean, v_k, v_{k+1}), counter-
     /// clockwise; triangles are ordered by polygon, then by `k`.
     pub fn fanned(&self) -> Mesh {
+        self.fanned_jittered(0.0)
+    }
+
+    /// As [`Mesh::fanned`], with each fan vertex moved from the vertex mean by up to
+    /// `jitter · √A` in x and in y (A the polygon's area), pseudo-randomly but deterministically
+    /// (a hash of the polygon's index), so the triangles' edges are not all at 0°, 45° and 90°.
+    /// A jitter up to 0.25 keeps the vertex inside a square.
+    pub fn fanned_jittered(&self, jitter: Real) -> Mesh {
         let mut vertices = self.vertices.clone();
         let mut polygons = Vec::with_capacity(4 * self.polygons.len());
         for poly in &self.polygons {
@@ -129,6 +137,12 @@ impl Mesh {
                 mean += self.vertices[k as usize];
             }
             mean /= n as Real;
+            if jitter > 0.0 {
+                let poly_pts: Vec<Vec2> = poly.iter().map(|&k| self.vertices[k as usize]).collect();
+                let size = crate::geometry::signed_area(&poly_pts).abs().sqrt();
+                let (u, w) = unit_pair(vertices.len() as u64);
+                mean += Vec2::new(u, w) * (jitter * size);
+            }
             let centre = vertices.len() as u32;
             vertices.push(mean);
             for k in 0..n {
@@ -144,6 +158,17 @@ impl Mesh {
             .map(|i| crate::geometry::signed_area(&self.polygon(i)))
             .fold((Real::INFINITY, 0.0), |(lo, hi), a| (lo.min(a), hi.max(a)))
     }
+}
+
+/// Two numbers in [−1, 1) from a 64-bit hash of `seed` (splitmix64).
+fn unit_pair(seed: u64) -> (Real, Real) {
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    let a = (z >> 32) as Real / (1u64 << 32) as Real;
+    let b = (z & 0xFFFF_FFFF) as Real / (1u64 << 32) as Real;
+    (2.0 * a - 1.0, 2.0 * b - 1.0)
 }
 
 /// Builds meshes on an integer lattice: vertices are deduplicated by lattice coordinates, then scaled.

@@ -13,11 +13,12 @@
 //!    memory traffic of large systems down.
 
 use super::{MIN_DET_F, System};
+use crate::element::MAX_CELL;
 use crate::element::{Elements, rot};
 use crate::fracture::{SplitLimits, SplitRequest, split_check};
 use crate::integrator::{KickPowers, Leapfrog, StrainMeasure};
 use crate::material::{ConstitutiveLaw, ElementLaw, PlasticState, principal_values};
-use crate::math::{Mat2, Real, Vec2, ddot};
+use crate::math::{LogStretch, Mat2, Real, Vec2, ddot};
 use std::time::{Duration, Instant};
 
 /// Wall time spent per stage of the step.
@@ -202,7 +203,8 @@ impl ElementStage<'_> {
     /// softens in this step can still split); the internal force `G −= A R T`, with `T` the stress
     /// conjugate to `U` (σ itself for `U − I`, [`crate::math::LogStretch::biot`] of it for `ln U`,
     /// where σ is the corotated Kirchhoff stress); during a step, the
-    /// kick and drift of the element.
+    /// kick and drift of the element. A run of consecutive elements with the same
+    /// [`Elements::cell`] is one mixing cell ([`ElementStage::mixed`]).
     #[inline(always)]
     fn run<L: ConstitutiveLaw, const LOG: bool>(
         &self,
@@ -210,75 +212,166 @@ impl ElementStage<'_> {
         law: &L,
         splits: &mut Vec<SplitRequest>,
     ) -> ElementSums {
-        let elastic = law.elastic();
         let mut sums = ElementSums {
             energy: 0.0,
             dissipation: 0.0,
             degenerate: None,
             kick: KickPowers::default(),
         };
-        for i in 0..el.len() {
-            let f = el.f[i];
-            if self.dt.is_some() {
-                let det = f.determinant();
-                if det < MIN_DET_F && sums.degenerate.is_none() {
-                    sums.degenerate = Some((i as u32, det));
-                }
+        let n = el.len();
+        let mut start = 0;
+        while start < n {
+            let mut end = start + 1;
+            while end < n && el.cell[end] == el.cell[start] {
+                end += 1;
             }
-            let (cs, sn, u) = crate::math::polar(&f);
-            let (eps, stretch) = if LOG {
-                let (eps, stretch) = crate::math::log_strain(&u);
-                (eps, Some(stretch))
+            if end - start == 1 {
+                let (eps, stretch) = self.kinematics::<LOG>(el, start, &mut sums);
+                let sigma = self.material(el, law, start, eps, &mut sums, splits);
+                self.finish(el, start, &sigma, stretch.as_ref(), &mut sums);
             } else {
-                (u - Mat2::identity(), None)
-            };
-            let area = el.area[i];
-            let state: &mut PlasticState = &mut el.plastic[i];
-            let trial = elastic.stress(&state.elastic_strain(&eps));
-            let (sigma, split) = match self.dt {
-                Some(dt) => {
-                    let principal = if L::NEEDS_PRINCIPAL || self.split_limits.is_some() {
-                        principal_values(&trial)
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let s = el.size_factor[i];
-                    let sigma = law.advance(&eps, &trial, principal, dt, s, state);
-                    let split = self
-                        .split_limits
-                        .and_then(|limits| split_check(&trial, principal, s, limits));
-                    (sigma, split)
-                }
-                None => (trial, None),
-            };
-            if self.energy {
-                sums.energy += 0.5 * area * ddot(&sigma, &(eps - state.plastic_strain));
-                if self.dt.is_some() {
-                    sums.dissipation += area * state.dissipation;
-                }
+                self.mixed::<L, LOG>(el, law, start..end, &mut sums, splits);
             }
-            el.rotation[i] = Vec2::new(cs, sn);
-            el.strain[i] = eps;
-            el.stress[i] = sigma;
-            let r = rot(Vec2::new(cs, sn));
-            if let Some((mode, d1, d2)) = split {
-                splits.push(SplitRequest {
-                    element: i as u32,
-                    mode,
-                    directions: (r * d1, r * d2),
-                });
-            }
-            // The force is the energy's derivative with respect to F: the stress conjugate to U.
-            let conjugate = match &stretch {
-                Some(stretch) => stretch.biot(&sigma),
-                None => sigma,
-            };
-            el.gforce[i] -= r * conjugate * area;
-            if let Some(leapfrog) = &self.integrate {
-                leapfrog.element(el, i, &mut sums.kick);
-            }
+            start = end;
         }
         sums
+    }
+
+    /// A mixing cell (elements `range`, at most [`MAX_CELL`]): each element keeps its deviatoric
+    /// strain, its volumetric strain is the cell's reference-area mean `θ̄ = Σ Aₖ tr εₖ / Σ Aₖ`
+    /// (`ε'ₖ = εₖ + ½(θ̄ − tr εₖ) I`), and the stress that makes its force is its own
+    /// deviatoric stress plus the cell's mean pressure (`σ*ₖ = σₖ + (p̄ − ½ tr σₖ) I`, `p̄` the
+    /// area mean of `½ tr σ`). That is the derivative of the energy `Σ Aₖ w(ε'ₖ)`, so the ledger
+    /// stays exact; an elastic cell has `σ* = σ`.
+    #[inline(always)]
+    fn mixed<L: ConstitutiveLaw, const LOG: bool>(
+        &self,
+        el: &mut Elements,
+        law: &L,
+        range: std::ops::Range<usize>,
+        sums: &mut ElementSums,
+        splits: &mut Vec<SplitRequest>,
+    ) {
+        let mut strain = [(Mat2::zeros(), None); MAX_CELL];
+        let mut sigma = [Mat2::zeros(); MAX_CELL];
+        let (mut area, mut trace) = (0.0, 0.0);
+        for (k, i) in range.clone().enumerate() {
+            strain[k] = self.kinematics::<LOG>(el, i, sums);
+            area += el.area[i];
+            trace += el.area[i] * strain[k].0.trace();
+        }
+        let theta = trace / area;
+        let mut pressure = 0.0;
+        for (k, i) in range.clone().enumerate() {
+            let eps = strain[k].0;
+            let eps = eps + Mat2::identity() * (0.5 * (theta - eps.trace()));
+            sigma[k] = self.material(el, law, i, eps, sums, splits);
+            pressure += el.area[i] * 0.5 * sigma[k].trace();
+        }
+        let pressure = pressure / area;
+        for (k, i) in range.enumerate() {
+            let s = sigma[k] + Mat2::identity() * (pressure - 0.5 * sigma[k].trace());
+            self.finish(el, i, &s, strain[k].1.as_ref(), sums);
+        }
+    }
+
+    /// The polar decomposition `F = R U` of element `i` (R stored) and its strain, with the
+    /// stretch the logarithmic strain needs for the force; during a step, the inversion check.
+    #[inline(always)]
+    fn kinematics<const LOG: bool>(
+        &self,
+        el: &mut Elements,
+        i: usize,
+        sums: &mut ElementSums,
+    ) -> (Mat2, Option<LogStretch>) {
+        let f = el.f[i];
+        if self.dt.is_some() {
+            let det = f.determinant();
+            if det < MIN_DET_F && sums.degenerate.is_none() {
+                sums.degenerate = Some((i as u32, det));
+            }
+        }
+        let (cs, sn, u) = crate::math::polar(&f);
+        el.rotation[i] = Vec2::new(cs, sn);
+        if LOG {
+            let (eps, stretch) = crate::math::log_strain(&u);
+            (eps, Some(stretch))
+        } else {
+            (u - Mat2::identity(), None)
+        }
+    }
+
+    /// The trial stress of strain `eps`, the law's update during a step, the stored energy and
+    /// dissipation, the split check; stores strain and stress and returns the stress.
+    #[inline(always)]
+    fn material<L: ConstitutiveLaw>(
+        &self,
+        el: &mut Elements,
+        law: &L,
+        i: usize,
+        eps: Mat2,
+        sums: &mut ElementSums,
+        splits: &mut Vec<SplitRequest>,
+    ) -> Mat2 {
+        let elastic = law.elastic();
+        let area = el.area[i];
+        let state: &mut PlasticState = &mut el.plastic[i];
+        let trial = elastic.stress(&state.elastic_strain(&eps));
+        let (sigma, split) = match self.dt {
+            Some(dt) => {
+                let principal = if L::NEEDS_PRINCIPAL || self.split_limits.is_some() {
+                    principal_values(&trial)
+                } else {
+                    (0.0, 0.0)
+                };
+                let s = el.size_factor[i];
+                let sigma = law.advance(&eps, &trial, principal, dt, s, state);
+                let split = self
+                    .split_limits
+                    .and_then(|limits| split_check(&trial, principal, s, limits));
+                (sigma, split)
+            }
+            None => (trial, None),
+        };
+        if self.energy {
+            sums.energy += 0.5 * area * ddot(&sigma, &(eps - state.plastic_strain));
+            if self.dt.is_some() {
+                sums.dissipation += area * state.dissipation;
+            }
+        }
+        el.strain[i] = eps;
+        el.stress[i] = sigma;
+        if let Some((mode, d1, d2)) = split {
+            let r = rot(el.rotation[i]);
+            splits.push(SplitRequest {
+                element: i as u32,
+                mode,
+                directions: (r * d1, r * d2),
+            });
+        }
+        sigma
+    }
+
+    /// The internal force `G −= A R T` of element `i` from the stress `sigma` (T conjugate to U:
+    /// σ itself for `U − I`, [`LogStretch::biot`] of it for `ln U`), then, during a step, its kick
+    /// and drift.
+    #[inline(always)]
+    fn finish(
+        &self,
+        el: &mut Elements,
+        i: usize,
+        sigma: &Mat2,
+        stretch: Option<&LogStretch>,
+        sums: &mut ElementSums,
+    ) {
+        let conjugate = match stretch {
+            Some(stretch) => stretch.biot(sigma),
+            None => *sigma,
+        };
+        el.gforce[i] -= rot(el.rotation[i]) * conjugate * el.area[i];
+        if let Some(leapfrog) = &self.integrate {
+            leapfrog.element(el, i, &mut sums.kick);
+        }
     }
 }
 
