@@ -7,6 +7,8 @@
 //! * `plastic_punch`: the smooth punch on a rate-independent Tresca layer (10 m, no fracture,
 //!   local damping 0.8, 1 m/s, as in `tests/bearing.rs`) at densities 4 and 8, timed after 2 cm of
 //!   penetration, when a plastic zone has formed under the punch and the return mapping runs.
+//! * `plastic_punch_mixed`: the same punch on the continuum that can flow (mixed crossed
+//!   triangles, jitter 0.2, logarithmic strain), at densities 4 and 8.
 //!
 //! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
@@ -16,7 +18,8 @@ use solver::material::Mode;
 use solver::math::{Mat2, Vec2, mat2};
 use solver::observer::Silent;
 use solver::{
-    BondParams, Damping, Elastic, IntegratorParams, Scene, Simulation, Status, Support, System,
+    BondParams, Cells, Damping, Elastic, IntegratorParams, Scene, Simulation, Status,
+    StrainMeasure, Support, System,
 };
 
 const STEPS: u64 = 20;
@@ -79,9 +82,8 @@ fn paper_scene(bencher: divan::Bencher, density: f64) {
         });
 }
 
-/// The Tresca punch at mesh `density`, advanced to 2 cm of penetration before timing.
-#[divan::bench(args = [4.0, 8.0], sample_count = 10)]
-fn plastic_punch(bencher: divan::Bencher, density: f64) {
+/// The Tresca punch at mesh `density` on `cells`, advanced to 2 cm of penetration before timing.
+fn punch(bencher: divan::Bencher, density: f64, cells: Cells) {
     let mut scene = Scene::paper(1.0);
     scene.model.failure = false;
     scene.plastic.mode = Mode::RateIndependent;
@@ -91,6 +93,11 @@ fn plastic_punch(bencher: divan::Bencher, density: f64) {
     scene.layer.thickness = 10.0;
     scene.layer.half_width = 10.0;
     scene.mesh.density = density;
+    scene.mesh.cells = cells;
+    if cells != Cells::Squares {
+        scene.mesh.jitter = 0.2;
+        scene.numerics.strain = StrainMeasure::Log;
+    }
     scene.numerics.damping = Damping::Local { alpha: 0.8 };
     scene.indenter.velocity = 1.0;
     scene.run.collapse_fraction = 0.0;
@@ -113,4 +120,16 @@ fn plastic_punch(bencher: divan::Bencher, density: f64) {
                 panic!("punch scene diverged: {h}");
             }
         });
+}
+
+/// The Tresca punch on squares.
+#[divan::bench(args = [4.0, 8.0], sample_count = 10)]
+fn plastic_punch(bencher: divan::Bencher, density: f64) {
+    punch(bencher, density, Cells::Squares);
+}
+
+/// The Tresca punch on mixed crossed triangles.
+#[divan::bench(args = [4.0, 8.0], sample_count = 10)]
+fn plastic_punch_mixed(bencher: divan::Bencher, density: f64) {
+    punch(bencher, density, Cells::Mixed);
 }

@@ -9,7 +9,7 @@
 //! [10]; `depth` final penetration, m [0.1]; `speed` m/s [1]; `alpha` local damping [0.8];
 //! `every` print interval, m [0.005]; `stiffness` indenter contact penalty, Pa [1e10]; `young` factor on E [1];
 //! `strain` log|biot [log]; `rough` 1 keeps the scene's frictional, cohesive
-//! contact [0: smooth].
+//! contact [0: smooth]; `jitter` fan-vertex jitter [0]; `fine` fine zone in half-widths [3].
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::material::Mode;
@@ -29,6 +29,8 @@ fn main() {
     let mut young_scale = 1.0;
     let mut strain = solver::StrainMeasure::Log;
     let mut rough = false;
+    let mut jitter = 0.0;
+    let mut fine_zone = 3.0;
     for arg in std::env::args().skip(1) {
         let (k, v) = arg.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -52,6 +54,8 @@ fn main() {
             "stiffness" => stiffness = x(),
             "young" => young_scale = x(),
             "rough" => rough = x() != 0.0,
+            "jitter" => jitter = x(),
+            "fine" => fine_zone = x(),
             "strain" => {
                 strain = match v {
                     "log" => solver::StrainMeasure::Log,
@@ -78,6 +82,8 @@ fn main() {
     s.layer.half_width = layer;
     s.mesh.density = density;
     s.mesh.cells = cells;
+    s.mesh.jitter = jitter;
+    s.mesh.fine_zone = fine_zone;
     s.bond.penalty_factor = penalty;
     s.indenter.stiffness = stiffness;
     s.material.young *= young_scale;

@@ -4,7 +4,8 @@
 //! The step is `Δt = safety · 2/ω_max`, with `ω_max` the highest natural frequency of the bonded
 //! assembly, found by power iteration on `M⁻¹K` (see [`crate::System::estimate_max_frequency`]).
 //! Leapfrog is stable for `Δt < 2/ω_max`, so a safety factor above 1 is expected to diverge; the solver
-//! then reports a divergence halt ([`crate::Halt::NonFinite`] or [`crate::Halt::EnergyGrowth`],
+//! then reports a divergence halt ([`crate::Halt::NonFinite`], [`crate::Halt::EnergyGrowth`] or
+//! [`crate::Halt::EnergyBalance`],
 //! status [`crate::Status::Diverged`]) instead of producing NaN.
 //!
 //! This module holds the parameters and the integrator itself: [`Leapfrog`] kicks and drifts an
@@ -75,6 +76,9 @@ pub struct IntegratorParams {
     pub energy_interval: u64,
     /// The strain measure of the element law (default: `biot`).
     pub strain: StrainMeasure,
+    /// Divergence test: the run is reported diverged when the energy ledger's relative balance
+    /// error exceeds this, − (default: 0.5; the built-in studies end below 0.04).
+    pub balance_limit: Real,
 }
 
 impl Default for IntegratorParams {
@@ -87,6 +91,7 @@ impl Default for IntegratorParams {
             divergence_growth: 10.0,
             energy_interval: 10,
             strain: StrainMeasure::Biot,
+            balance_limit: 0.5,
         }
     }
 }
@@ -106,6 +111,12 @@ impl IntegratorParams {
             self.mass_scaling,
             |v| v >= 1.0,
             "a factor >= 1",
+        )?;
+        check(
+            "balance_limit",
+            self.balance_limit,
+            |v| v > 0.0,
+            "a positive fraction",
         )?;
         check(
             "divergence_growth",

@@ -67,9 +67,10 @@ pub struct MeshSpec {
     pub grading: Real,
     /// The elements made from each quadtree cell (default: `squares`).
     pub cells: Cells,
-    /// For `crossed` and `mixed` cells: each fan vertex is moved from the cell's vertex mean by up
-    /// to this fraction of the cell size in x and in y, pseudo-randomly but reproducibly, so that
-    /// not every triangle edge lies at 0°, 45° or 90° (default: 0; at most 0.25).
+    /// For `crossed` and `mixed` cells: each fan vertex is moved from the cell's vertex mean,
+    /// pseudo-randomly but reproducibly, by up to this fraction of the cell's side, so that not
+    /// every triangle edge lies at 0°, 45° or 90° ([`crate::Mesh::fanned_jittered`]; default: 0;
+    /// at most 0.25).
     pub jitter: Real,
 }
 

@@ -31,6 +31,15 @@ pub enum Halt {
         /// Mechanical energy over the energy put in.
         ratio: f64,
     },
+    /// The energy ledger no longer balances: work in minus energy stored, kinetic and dissipated
+    /// departs from its initial value by more than the limit, as a fraction of the energy scale.
+    /// An instability that local damping absorbs shows here before the energy grows.
+    EnergyBalance {
+        /// Step at which it was detected.
+        step: u64,
+        /// The relative balance error.
+        error: f64,
+    },
     /// An element met a split criterion but is already at the minimum size: the paper's stop on
     /// "elements with near-zero area".
     MinimumSize {
@@ -54,7 +63,9 @@ impl Halt {
     /// The status this halt maps to.
     pub fn status(&self) -> Status {
         match self {
-            Halt::NonFinite { .. } | Halt::EnergyGrowth { .. } => Status::Diverged,
+            Halt::NonFinite { .. } | Halt::EnergyGrowth { .. } | Halt::EnergyBalance { .. } => {
+                Status::Diverged
+            }
             Halt::Degenerate { .. } | Halt::MinimumSize { .. } => Status::Degenerate,
         }
     }
@@ -70,6 +81,10 @@ impl std::fmt::Display for Halt {
                     "energy grew to {ratio:.3e} times the input at step {step}"
                 )
             }
+            Halt::EnergyBalance { step, error } => write!(
+                f,
+                "energy balance error {error:.3e} (relative) at step {step}"
+            ),
             Halt::MinimumSize { step, element } => write!(
                 f,
                 "element {element} meets a split criterion at the minimum size at step {step}"

@@ -24,13 +24,18 @@
 //! q_ult: the bonds then take the discontinuities elastically instead of plastically, so the
 //! penalty is not a parameter to tune to Prandtl.
 //!
-//! [`punch_pressure_falls_towards_prandtl_with_refinement`] asserts what holds now;
-//! [`prandtl_bearing_capacity`] is the classical check itself, ignored until the mechanism can form.
+//! [`punch_pressure_falls_towards_prandtl_with_refinement`] asserts what holds now on squares;
+//! [`prandtl_bearing_capacity`] is the classical check itself on squares, ignored.
+//!
+//! **Mixed crossed triangles** (`mesh.cells = "mixed"`: each cell fanned into triangles that share
+//! the cell's volumetric strain, fan vertices jittered) with the logarithmic strain form the
+//! mechanism: the tests from [`mixed_tresca_plateau_converges`] on check them on a 20 m layer
+//! (doubling it to 40 m moves the Tresca plateau by 0.5%).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::material::Mode;
 use solver::observer::{HistoryRow, Silent};
-use solver::{Damping, Scene, Simulation, Status};
+use solver::{Cells, Damping, Scene, Simulation, Status, StrainMeasure};
 
 /// Prandtl's `c N_c` for cohesion `c` (Pa) and friction angle `phi_deg` (degrees), Pa.
 fn prandtl(c: f64, phi_deg: f64) -> f64 {
@@ -132,7 +137,7 @@ fn punch_pressure_falls_towards_prandtl_with_refinement() {
 /// Fails at present: no plateau forms and the pressure is well above 2 q_ult (see the module
 /// doc for the cause: the intact elastic bonds lock the mechanism).
 #[test]
-#[ignore = "fails: intact penalty bonds lock the Prandtl mechanism (module doc)"]
+#[ignore = "fails on squares: intact penalty bonds lock the Prandtl mechanism (module doc); on mixed crossed triangles φ = 30° is not yet domain-independent (the continuum issue's note)"]
 fn prandtl_bearing_capacity() {
     let s = scene(8.0, 1.0, 0.15);
     let q_ult = prandtl(s.plastic.cohesion, s.plastic.friction_deg);
@@ -161,5 +166,190 @@ fn prandtl_factors() {
     assert!(
         (tresca - (2.0 + std::f64::consts::PI)).abs() < 1e-4,
         "{tresca}"
+    );
+}
+
+/// The limit-load scene on the continuum that can flow: a smooth punch (no contact friction or
+/// adhesion) on a 20 m × 20 m rate-independent, non-softening Mohr–Coulomb layer of friction angle
+/// `phi_deg` (the paper's c; no tension cut-off below the Mohr–Coulomb apex), mixed crossed
+/// triangles with fan vertices jittered by 0.2, logarithmic strain, local damping 0.8, bond
+/// penalty `penalty` E, 1 m/s, run to `penetration` with history every 5 mm.
+fn flowing(phi_deg: f64, density: f64, penalty: f64, penetration: f64) -> Scene {
+    let mut s = scene(density, 1.0, penetration);
+    s.plastic.friction_deg = phi_deg;
+    s.plastic.tension = 1e12;
+    s.layer.thickness = 20.0;
+    s.layer.half_width = 20.0;
+    s.contact.friction_deg = 0.0;
+    s.contact.cohesion = 0.0;
+    s.mesh.cells = Cells::Mixed;
+    s.mesh.jitter = 0.2;
+    s.numerics.strain = StrainMeasure::Log;
+    s.bond.penalty_factor = penalty;
+    s.run.output_interval = 0.005;
+    s
+}
+
+/// Peak of the interval-mean pressure, Pa, and its penetration, m.
+fn peak(history: &[HistoryRow]) -> (f64, f64) {
+    history
+        .iter()
+        .map(|r| (r.pressure_mean, r.penetration))
+        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+/// Tresca (φ = 0) on mixed crossed triangles: the limit plateau converges towards (2 + π)c =
+/// 7.71 MPa with refinement. Peak of the interval-mean pressure over 5 cm of penetration at
+/// densities 2, 4 and 8 (h = 0.25, 0.125, 0.0625 m):
+///
+/// * it falls monotonically with refinement;
+/// * at every density it is at least (2 + π)c (the discrete mechanism is an upper bound), and
+///   at density 8 within 16% of it;
+/// * it is a plateau: the pressure at 5 cm is at least 95% of the peak.
+///
+/// Measured: 1.24, 1.15 and 1.15 × (2 + π)c (density 8 peaks at 4 cm, 1.13 at 5 cm); squares give
+/// 6.6× and 4.4× at densities 4 and 8 and still rise. The target (within 5% at the
+/// finest mesh) is not met: of the 13% left at density 8, local damping takes about 5% of the
+/// work, and the geometric hardening of 2–5 cm of penetration about 5% (a layer ten times
+/// stiffer, whose plateau forms by 3 mm, gives 1.09 at density 4).
+#[test]
+fn mixed_tresca_plateau_converges() {
+    let reference = (2.0 + std::f64::consts::PI) * 1.5e6;
+    let mut peaks = Vec::new();
+    for density in [2.0, 4.0, 8.0] {
+        let s = flowing(0.0, density, 50.0, 0.05);
+        assert!((prandtl(s.plastic.cohesion, 1e-9) - reference).abs() < 1e-3 * reference);
+        let out = Simulation::new(&s).unwrap().run(&mut Silent);
+        assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
+        let (p, at) = peak(&out.history);
+        let end = out.history.last().unwrap().pressure_mean;
+        eprintln!(
+            "Tresca, mixed, density {density}: peak {:.3} MPa = {:.3} (2+π)c at {at:.3} m; at 5 cm {:.3} of the peak; {} elements, {:.1} s",
+            p / 1e6,
+            p / reference,
+            end / p,
+            out.counters.elements_start,
+            out.counters.wall_seconds
+        );
+        assert!(p >= reference, "below (2+π)c at density {density}: {p}");
+        assert!(
+            end >= 0.95 * p,
+            "no plateau at density {density}: {end} after {p}"
+        );
+        peaks.push(p);
+    }
+    assert!(
+        peaks[0] > peaks[1] && peaks[1] > peaks[2],
+        "not falling with refinement: {peaks:?}"
+    );
+    assert!(peaks[2] < 1.16 * reference, "density 8: {}", peaks[2]);
+}
+
+/// Plastic flow of a Tresca material conserves volume; with the logarithmic strain the cells that
+/// flow keep it. Tresca punch at density 4 on mixed crossed triangles after 6 cm: every mixing
+/// cell (the triangles of one quadtree cell, which share their volumetric strain) holding an
+/// element with an equivalent plastic strain above 0.2 keeps its area `Σ A det F` within 1.5%
+/// (the elastic volume change at the punch is of order p/K ≈ 1e-3). With the Biot strain `U − I`
+/// the same cells lose on average more than 3%, because an isochoric shear γ has
+/// `tr(U − I) ≈ γ²/4`, which the deviatoric plastic strain leaves to the elastic strain.
+///
+/// Measured on plain crossed triangles (no mixing, each triangle its own cell): mean area of the
+/// flowing elements 0.999 (log) and 0.946 (Biot); the Biot punch then falls to 0.7 of its peak by
+/// 10 cm.
+#[test]
+fn log_strain_keeps_plastic_flow_isochoric() {
+    let mut mean_area = Vec::new();
+    for strain in [StrainMeasure::Log, StrainMeasure::Biot] {
+        let mut s = flowing(0.0, 4.0, 50.0, 0.06);
+        s.numerics.strain = strain;
+        let mut sim = Simulation::new(&s).unwrap();
+        let out = sim.run(&mut Silent);
+        assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
+        let el = sim.system().elements();
+        // Cells are runs of consecutive elements with the same `cell`.
+        let mut ratios = Vec::new();
+        let mut start = 0;
+        while start < el.len() {
+            let mut end = start + 1;
+            while end < el.len() && el.cell[end] == el.cell[start] {
+                end += 1;
+            }
+            let flows = (start..end).any(|i| el.plastic[i].equivalent_plastic_strain > 0.2);
+            if flows {
+                let now: f64 = (start..end)
+                    .map(|i| el.area[i] * el.f[i].determinant())
+                    .sum();
+                let before: f64 = (start..end).map(|i| el.area[i]).sum();
+                ratios.push(now / before);
+            }
+            start = end;
+        }
+        assert!(ratios.len() >= 5, "too few flowing cells: {}", ratios.len());
+        let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+        let worst = ratios.iter().fold(1.0_f64, |a, &r| {
+            if (r - 1.0).abs() > (a - 1.0).abs() {
+                r
+            } else {
+                a
+            }
+        });
+        eprintln!(
+            "{strain:?}: {} flowing cells, mean area ratio {mean:.4}, worst {worst:.4}",
+            ratios.len()
+        );
+        if strain == StrainMeasure::Log {
+            assert!(
+                (worst - 1.0).abs() < 0.015,
+                "log strain: area ratio {worst}"
+            );
+        }
+        mean_area.push(mean);
+    }
+    assert!(
+        mean_area[1] < 0.97,
+        "Biot strain: mean area ratio {}",
+        mean_area[1]
+    );
+}
+
+/// Penalty independence of the limit load: the plastic power per unit punch speed, `(dD/dδ)/b`
+/// (D the plastic dissipation, δ the penetration, b the half-width) over 3–5 cm, changes by less
+/// than 3% when the bond penalty goes from 20 E to 200 E (Tresca, density 4, mixed crossed
+/// triangles).
+///
+/// Measured: 8.593 and 8.588 MPa (−0.06%); the mean contact pressure over the last 2.5 cm moves
+/// by 0.6% (8.73 → 8.78 MPa). Over 50 → 500 E the plastic power moves by 0.2% (8.80, 8.81 MPa)
+/// and the contact pressure by 7%: that part is not the continuum but Cundall's local damping,
+/// which dissipates the stiffer bonds' high-frequency motion (5.6% of the work at 50 E, 9% at
+/// 500 E).
+#[test]
+fn mixed_limit_load_is_penalty_independent() {
+    let mut power = Vec::new();
+    for penalty in [20.0, 200.0] {
+        let s = flowing(0.0, 4.0, penalty, 0.05);
+        let b = 0.5 * s.indenter.width;
+        let mut sim = Simulation::new(&s).unwrap();
+        let mut at = Vec::new();
+        let mut force = Vec::new();
+        for target in [0.03, 0.05] {
+            while sim.penetration() < target {
+                sim.system_mut().step().unwrap();
+                force.push(sim.system().contacts().unwrap().indenter().force.y / b);
+            }
+            at.push((sim.penetration(), sim.system().energies().plastic));
+        }
+        let p = (at[1].1 - at[0].1) / (at[1].0 - at[0].0) / b;
+        let n = force.len();
+        let late = force[n / 2..].iter().sum::<f64>() / (n - n / 2) as f64;
+        eprintln!(
+            "penalty {penalty} E: plastic power pressure {:.3} MPa, mean contact pressure over the second half {:.3} MPa",
+            p / 1e6,
+            late / 1e6
+        );
+        power.push(p);
+    }
+    assert!(
+        (power[1] / power[0] - 1.0).abs() < 0.03,
+        "penalty dependence: {power:?}"
     );
 }

@@ -448,7 +448,7 @@ fn time_step_beyond_critical_is_reported_diverged() {
     assert_eq!(halt.status(), Status::Diverged);
     assert!(matches!(
         halt,
-        Halt::EnergyGrowth { .. } | Halt::NonFinite { .. }
+        Halt::EnergyGrowth { .. } | Halt::NonFinite { .. } | Halt::EnergyBalance { .. }
     ));
     let e = unstable.energies();
     assert!(e.kinetic.is_finite() && e.elastic_bonds.is_finite() && e.elastic_elements.is_finite());
@@ -479,4 +479,106 @@ fn time_step_estimate_is_tight() {
     };
     assert!(make(0.97).run(5_000).is_ok());
     assert!(make(1.05).run(5_000).is_err());
+}
+
+/// The fanned mesh of a mesh with hanging vertices (squares, pentagons, hexagons): the triangles
+/// cover the same area (to 1e-12 relative), every original shared edge piece is still shared and
+/// every original boundary edge is still a boundary edge (the same counts, plus one shared edge
+/// per fan spoke), and every triangle is counter-clockwise with positive area, with and without
+/// the largest jitter (0.25).
+#[test]
+fn fanned_mesh_keeps_area_and_edges() {
+    let m = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 3);
+    let area: Real = (0..m.len())
+        .map(|i| solver::geometry::signed_area(&m.polygon(i)))
+        .sum();
+    let spokes: usize = m.polygons.iter().map(Vec::len).sum();
+    for jitter in [0.0, 0.25] {
+        let f = m.fanned_jittered(jitter);
+        assert_eq!(f.len(), spokes);
+        let fan_area: Real = (0..f.len())
+            .map(|i| {
+                let a = solver::geometry::signed_area(&f.polygon(i));
+                assert!(a > 0.0, "triangle {i} inverted at jitter {jitter}");
+                a
+            })
+            .sum();
+        assert!(relative(fan_area, area) < 1e-12);
+        assert_eq!(f.shared_edges().len(), m.shared_edges().len() + spokes);
+        assert_eq!(f.boundary_edges().len(), m.boundary_edges().len());
+    }
+}
+
+/// The mixed discretisation is a consistent energy: on a fanned 8 × 8 block whose cells mix
+/// their volumetric strain, released undamped from a non-uniform state (each triangle stretched
+/// by 1e-4 · (1 + ½ sin i) vertically and sheared, so the triangles of a cell differ and the mixing
+/// is active), KE + PE stays within 0.5% of its initial value at every one of 20,000 steps, with
+/// the logarithmic strain. A force that were not the energy's derivative would drift.
+#[test]
+fn mixed_cells_conserve_energy() {
+    let cells = mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 8, 8);
+    let m = cells.fanned();
+    let mut sys = system(
+        &m,
+        BondParams::default(),
+        IntegratorParams {
+            energy_interval: 1,
+            strain: solver::StrainMeasure::Log,
+            ..IntegratorParams::default()
+        },
+    );
+    let sizes: Vec<usize> = cells.polygons.iter().map(Vec::len).collect();
+    sys.elements_mut().set_cells(&sizes);
+    sys.support(on_y(0.0), Support::Fixed);
+    for i in 0..sys.elements().len() {
+        let s = 1e-4 * (1.0 + 0.5 * (i as Real).sin());
+        let b = mat2(1.0 - 0.3 * s, 0.5 * s, 0.2 * s, 1.0 + s);
+        sys.elements_mut()
+            .set_affine(i, &Vec2::zeros(), &b, &Vec2::zeros(), &Mat2::zeros());
+    }
+    let mut worst: Real = 0.0;
+    let mut e0 = None;
+    for _ in 0..20_000 {
+        sys.step().unwrap();
+        let e = sys.energies().mechanical();
+        let e0 = *e0.get_or_insert(e);
+        worst = worst.max(relative(e, e0));
+    }
+    eprintln!("mixed cells: worst relative energy drift {worst:.2e} over 20000 steps");
+    assert!(worst < 0.005);
+}
+
+/// Consistency of the logarithmic strain with mixing: a uniform stretch `U = diag(1.02, 0.97)`
+/// rotated by 0.4 rad, imposed on every triangle of a mixing fanned block, gives in every element
+/// the corotated stress `C : ln U` to 1e-9 relative (the cell mean of a uniform strain is itself).
+#[test]
+fn mixed_cells_uniform_log_strain_gives_exact_stress() {
+    let cells = mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 4, 4);
+    let m = cells.fanned();
+    let mut sys = system(
+        &m,
+        BondParams::default(),
+        IntegratorParams {
+            strain: solver::StrainMeasure::Log,
+            ..IntegratorParams::default()
+        },
+    );
+    let sizes: Vec<usize> = cells.polygons.iter().map(Vec::len).collect();
+    sys.elements_mut().set_cells(&sizes);
+    let u = mat2(1.02, 0.0, 0.0, 0.97);
+    let b = rotation(0.4) * u;
+    for i in 0..sys.elements().len() {
+        sys.elements_mut()
+            .set_affine(i, &Vec2::zeros(), &b, &Vec2::zeros(), &Mat2::zeros());
+    }
+    sys.compute_forces();
+    let eps = mat2(1.02_f64.ln(), 0.0, 0.0, 0.97_f64.ln());
+    let want = ICE.stress(&eps);
+    for i in 0..sys.elements().len() {
+        let got = sys.elements().stress[i];
+        assert!(
+            (got - want).norm() < 1e-9 * want.norm(),
+            "{i}: {got} vs {want}"
+        );
+    }
 }

@@ -58,6 +58,10 @@ pub const BUILTIN: &[Builtin] = &[
         name: "domain",
         text: include_str!("../defs/domain.toml"),
     },
+    Builtin {
+        name: "limit-load",
+        text: include_str!("../defs/limit-load.toml"),
+    },
 ];
 
 /// The built-in study with this name, if there is one.

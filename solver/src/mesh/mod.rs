@@ -123,10 +123,11 @@ impl Mesh {
         self.fanned_jittered(0.0)
     }
 
-    /// As [`Mesh::fanned`], with each fan vertex moved from the vertex mean by up to
-    /// `jitter · √A` in x and in y (A the polygon's area), pseudo-randomly but deterministically
-    /// (a hash of the polygon's index), so the triangles' edges are not all at 0°, 45° and 90°.
-    /// A jitter up to 0.25 keeps the vertex inside a square.
+    /// As [`Mesh::fanned`], with each fan vertex moved from the vertex mean by a pseudo-random but
+    /// reproducible offset (a hash of the vertex's index) of length up to `2 d · jitter`, `d` the
+    /// distance from the mean to the polygon's nearest edge, so the triangles' edges are not all
+    /// at 0°, 45° and 90°. A jitter up to 0.25 keeps the vertex within half of `d`, so every
+    /// triangle stays well shaped; in a square of side a the offset is up to `jitter · a`.
     pub fn fanned_jittered(&self, jitter: Real) -> Mesh {
         let mut vertices = self.vertices.clone();
         let mut polygons = Vec::with_capacity(4 * self.polygons.len());
@@ -138,10 +139,17 @@ impl Mesh {
             }
             mean /= n as Real;
             if jitter > 0.0 {
-                let poly_pts: Vec<Vec2> = poly.iter().map(|&k| self.vertices[k as usize]).collect();
-                let size = crate::geometry::signed_area(&poly_pts).abs().sqrt();
+                // d: distance from the mean to the nearest edge line (the polygon is convex).
+                let d = (0..n)
+                    .map(|k| {
+                        let a = self.vertices[poly[k] as usize];
+                        let b = self.vertices[poly[(k + 1) % n] as usize];
+                        let t = (b - a).normalize();
+                        crate::math::cross(&t, &(mean - a)).abs()
+                    })
+                    .fold(Real::INFINITY, Real::min);
                 let (u, w) = unit_pair(vertices.len() as u64);
-                mean += Vec2::new(u, w) * (jitter * size);
+                mean += Vec2::new(u, w) * (jitter * 2.0 * d * std::f64::consts::FRAC_1_SQRT_2);
             }
             let centre = vertices.len() as u32;
             vertices.push(mean);

@@ -163,6 +163,10 @@ impl System {
                 return Err(Halt::EnergyGrowth { step, ratio });
             }
         }
+        let error = self.ledger.error();
+        if error > self.integrator.balance_limit {
+            return Err(Halt::EnergyBalance { step, error });
+        }
         Ok(())
     }
 }

@@ -9,6 +9,7 @@
 pub mod calibration;
 pub mod convergence;
 pub mod frames;
+pub mod limit_load;
 pub mod plot;
 pub mod pressure_area;
 pub mod pressure_time;
@@ -58,6 +59,9 @@ pub enum Figure {
         /// The calibrated parameter (an axis of the study).
         x: String,
     },
+    /// Limit loads: pressure over Prandtl's `c N_c` against penetration, and the plateau
+    /// against the fine element size per series, with the observed order.
+    LimitLoad,
 }
 
 impl Figure {
@@ -72,6 +76,7 @@ impl Figure {
             Figure::Trend { .. } => "trend",
             Figure::Frames => "frames",
             Figure::Calibration { .. } => "calibration",
+            Figure::LimitLoad => "limit-load",
         }
     }
 }
@@ -121,7 +126,8 @@ pub fn check(figure: &Figure, study: &StudyDef) -> Result<(), String> {
         | Figure::PressureArea
         | Figure::Convergence
         | Figure::SpeedAccuracy
-        | Figure::Frames => Ok(()),
+        | Figure::Frames
+        | Figure::LimitLoad => Ok(()),
     }
 }
 
@@ -136,6 +142,7 @@ pub fn section(figure: &Figure, cx: &Context) -> Result<Section> {
         Figure::Trend { x, series } => trend::section(cx, x, series.as_deref()),
         Figure::Frames => frames::section(cx),
         Figure::Calibration { x } => calibration::section(cx, x),
+        Figure::LimitLoad => limit_load::section(cx),
     }
 }
 
