@@ -77,7 +77,8 @@ pub struct IntegratorParams {
     /// The strain measure of the element law (default: `biot`).
     pub strain: StrainMeasure,
     /// Divergence test: the run is reported diverged when the energy ledger's relative balance
-    /// error exceeds this, − (default: 0.5; the built-in studies end below 0.04).
+    /// error exceeds this, − (default: 1: the balance is off by the largest energy seen; the
+    /// built-in studies end below 0.04).
     pub balance_limit: Real,
 }
 
@@ -91,7 +92,7 @@ impl Default for IntegratorParams {
             divergence_growth: 10.0,
             energy_interval: 10,
             strain: StrainMeasure::Biot,
-            balance_limit: 0.5,
+            balance_limit: 1.0,
         }
     }
 }

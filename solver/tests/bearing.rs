@@ -246,19 +246,23 @@ fn mixed_tresca_plateau_converges() {
 }
 
 /// Plastic flow of a Tresca material conserves volume; with the logarithmic strain the cells that
-/// flow keep it. Tresca punch at density 4 on mixed crossed triangles after 6 cm: every mixing
+/// flow keep it. Tresca punch at density 4 on mixed crossed triangles after 6 cm: in every mixing
 /// cell (the triangles of one quadtree cell, which share their volumetric strain) holding an
-/// element with an equivalent plastic strain above 0.2 keeps its area `Σ A det F` within 1.5%
-/// (the elastic volume change at the punch is of order p/K ≈ 1e-3). With the Biot strain `U − I`
-/// the same cells lose on average more than 3%, because an isochoric shear γ has
-/// `tr(U − I) ≈ γ²/4`, which the deviatoric plastic strain leaves to the elastic strain.
+/// element with an equivalent plastic strain above 0.2, the volumetric strain the cell's law sees,
+/// the area mean `θ = Σ A ln det F / Σ A`, stays within 0.5% of zero (it is the elastic `p/K`,
+/// of order 1e-3 at the punch). With the Biot strain `U − I` the same cells compact by more than
+/// 1% on average, because an isochoric shear γ has `tr(U − I) ≈ γ²/4`, which the deviatoric
+/// plastic strain leaves to the elastic strain, and the cell then shrinks to cancel it.
 ///
-/// Measured on plain crossed triangles (no mixing, each triangle its own cell): mean area of the
-/// flowing elements 0.999 (log) and 0.946 (Biot); the Biot punch then falls to 0.7 of its peak by
-/// 10 cm.
+/// Measured: −0.0010 on average and −0.0016 at most with log (10 cells); −0.046 on average and
+/// −0.086 at most with Biot (11 cells). (The cell's area `Σ A det F` itself may grow by a few per
+/// cent, up to 1.8% here, since only the mean of the triangles' `ln det F` is constrained and the
+/// exponential is convex.) On plain crossed triangles (no mixing, each triangle its own cell) the
+/// mean area of the flowing elements is 0.999 (log) and 0.946 (Biot), and the Biot punch falls to
+/// 0.7 of its peak by 10 cm.
 #[test]
 fn log_strain_keeps_plastic_flow_isochoric() {
-    let mut mean_area = Vec::new();
+    let mut mean_theta = Vec::new();
     for strain in [StrainMeasure::Log, StrainMeasure::Biot] {
         let mut s = flowing(0.0, 4.0, 50.0, 0.06);
         s.numerics.strain = strain;
@@ -267,7 +271,7 @@ fn log_strain_keeps_plastic_flow_isochoric() {
         assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
         let el = sim.system().elements();
         // Cells are runs of consecutive elements with the same `cell`.
-        let mut ratios = Vec::new();
+        let mut theta = Vec::new();
         let mut start = 0;
         while start < el.len() {
             let mut end = start + 1;
@@ -276,39 +280,32 @@ fn log_strain_keeps_plastic_flow_isochoric() {
             }
             let flows = (start..end).any(|i| el.plastic[i].equivalent_plastic_strain > 0.2);
             if flows {
-                let now: f64 = (start..end)
-                    .map(|i| el.area[i] * el.f[i].determinant())
+                let sum: f64 = (start..end)
+                    .map(|i| el.area[i] * el.f[i].determinant().ln())
                     .sum();
-                let before: f64 = (start..end).map(|i| el.area[i]).sum();
-                ratios.push(now / before);
+                let area: f64 = (start..end).map(|i| el.area[i]).sum();
+                theta.push(sum / area);
             }
             start = end;
         }
-        assert!(ratios.len() >= 5, "too few flowing cells: {}", ratios.len());
-        let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
-        let worst = ratios.iter().fold(1.0_f64, |a, &r| {
-            if (r - 1.0).abs() > (a - 1.0).abs() {
-                r
-            } else {
-                a
-            }
-        });
+        assert!(theta.len() >= 5, "too few flowing cells: {}", theta.len());
+        let mean = theta.iter().sum::<f64>() / theta.len() as f64;
+        let worst = theta
+            .iter()
+            .fold(0.0_f64, |a, &t| if t.abs() > a.abs() { t } else { a });
         eprintln!(
-            "{strain:?}: {} flowing cells, mean area ratio {mean:.4}, worst {worst:.4}",
-            ratios.len()
+            "{strain:?}: {} flowing cells, mean volumetric strain {mean:.4}, largest {worst:.4}",
+            theta.len()
         );
         if strain == StrainMeasure::Log {
-            assert!(
-                (worst - 1.0).abs() < 0.015,
-                "log strain: area ratio {worst}"
-            );
+            assert!(worst.abs() < 0.005, "log strain: volumetric strain {worst}");
         }
-        mean_area.push(mean);
+        mean_theta.push(mean);
     }
     assert!(
-        mean_area[1] < 0.97,
-        "Biot strain: mean area ratio {}",
-        mean_area[1]
+        mean_theta[1] < -0.01,
+        "Biot strain: mean volumetric strain {}",
+        mean_theta[1]
     );
 }
 
