@@ -1,6 +1,7 @@
-//! Limit loads: each case's pressure over its classical limit pressure against penetration, and
-//! the plateau against the fine element size for each series (the cases that differ only in
-//! mesh density), with the observed order where three meshes converge monotonically.
+//! Limit loads: each case's pressure over its classical limit pressure against penetration, the
+//! plateau against the fine element size for each series (the cases that differ only in mesh
+//! density), with the observed order where three meshes converge monotonically, and each mesh's
+//! error against its wall time (its speed–accuracy position).
 //!
 //! The classical value is Prandtl's `c N_c` of the case's plastic cohesion and friction angle,
 //! `N_c = (N_q − 1) cot φ`, `N_q = e^{π tan φ} tan²(45° + φ/2)`, and `(2 + π) c` at `φ = 0`: the
@@ -102,6 +103,13 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
             .collect::<Vec<_>>(),
     ))?;
     t.with_column(Column::new(
+        "error_pct".into(),
+        peak.iter()
+            .zip(&classical)
+            .map(|(p, c)| 100.0 * (p / c - 1.0))
+            .collect::<Vec<_>>(),
+    ))?;
+    t.with_column(Column::new(
         "plateau".into(),
         end.iter()
             .zip(&peak)
@@ -126,6 +134,7 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
         ("p_classical_mpa", "classical (MPa)", Fmt::Fixed(2)),
         ("p_peak_mpa", "plateau (MPa)", Fmt::Fixed(3)),
         ("ratio", "plateau / classical", Fmt::Fixed(3)),
+        ("error_pct", "error (%)", Fmt::Fixed(1)),
         ("penetration_peak_m", "at (m)", Fmt::Fixed(3)),
         ("plateau", "end / peak", Fmt::Fixed(3)),
         ("element_steps", "element-steps", Fmt::Sci(2)),
@@ -191,7 +200,8 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
         });
     }
     let ids = strings(cx.df, "id")?;
-    let svg = render(cx, &ids, &classical, &groups, &h, &ratio)?;
+    let wall = f64s(cx.df, "wall_s")?;
+    let svg = render(cx, &ids, &classical, &groups, &h, &ratio, &wall)?;
     Ok(Section {
         markdown: md,
         svg: Some(("limit_load.svg".into(), svg)),
@@ -200,7 +210,10 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
 }
 
 /// Left: `p / p_classical` against penetration for every case (one colour per series, darker
-/// for finer meshes). Right: the plateau ratio against the fine element size, one line per series.
+/// for finer meshes). Middle: the plateau ratio against the fine element size, one line per
+/// series (log–log). Right: speed against accuracy, the error `|plateau / classical − 1|` against the wall
+/// time, log–log, one line per series.
+#[allow(clippy::too_many_arguments)]
 fn render(
     cx: &Context,
     ids: &[String],
@@ -208,6 +221,7 @@ fn render(
     groups: &[Group],
     h: &[f64],
     ratio: &[f64],
+    wall: &[f64],
 ) -> Result<String> {
     // (series, position in it coarse to fine, points)
     type Curve = (usize, usize, Vec<(f64, f64)>);
@@ -239,14 +253,28 @@ fn render(
     let finite: Vec<f64> = ratio.iter().copied().filter(|v| v.is_finite()).collect();
     let r0 = finite.iter().copied().fold(1.0_f64, f64::min) * 0.95;
     let r1 = finite.iter().copied().fold(1.0_f64, f64::max) * 1.05;
+    let cost: Vec<(usize, f64, f64)> = groups
+        .iter()
+        .enumerate()
+        .flat_map(|(g, s)| {
+            s.rows
+                .iter()
+                .map(move |&i| (g, wall[i], (ratio[i] - 1.0).abs()))
+        })
+        .filter(|(_, w, e)| *w > 0.0 && *e > 0.0 && w.is_finite() && e.is_finite())
+        .collect();
+    let (wx0, wx1) = log_range(cost.iter().map(|c| c.1), 1.5);
+    let (ey0, ey1) = log_range(cost.iter().map(|c| c.2), 1.5);
+    let size = (SIZE.0 * 3 / 2, SIZE.1);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let root = root
             .titled(&format!("{}: limit load", cx.study.name), TITLE)
             .map_err(err)?;
-        let (left, right) = root.split_horizontally(SIZE.0 / 2);
+        let (left, rest) = root.split_horizontally(size.0 / 3);
+        let (right, third) = rest.split_horizontally(size.0 / 3);
         {
             let mut chart = ChartBuilder::on(&left)
                 .margin(15)
@@ -284,7 +312,7 @@ fn render(
                 .margin(15)
                 .x_label_area_size(50)
                 .y_label_area_size(60)
-                .build_cartesian_2d((hx0..hx1).log_scale(), r0..r1)
+                .build_cartesian_2d((hx0..hx1).log_scale(), (r0..r1).log_scale())
                 .map_err(err)?;
             chart
                 .configure_mesh()
@@ -294,8 +322,9 @@ fn render(
                 .label_style(LABEL)
                 .axis_desc_style(LABEL)
                 .x_labels(LOG_LABELS)
+                .y_labels(LOG_LABELS)
                 .x_label_formatter(&|v| log_tick(*v))
-                .y_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| log_tick(*v))
                 .draw()
                 .map_err(err)?;
             chart
@@ -324,6 +353,41 @@ fn render(
                     .map_err(err)?;
             }
             legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        }
+        {
+            let mut chart = ChartBuilder::on(&third)
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(60)
+                .build_cartesian_2d((wx0..wx1).log_scale(), (ey0..ey1).log_scale())
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .light_line_style(light_grid())
+                .x_desc("wall time (s)")
+                .y_desc("|plateau / classical − 1|")
+                .label_style(LABEL)
+                .axis_desc_style(LABEL)
+                .x_labels(LOG_LABELS)
+                .y_labels(LOG_LABELS)
+                .x_label_formatter(&|v| log_tick(*v))
+                .y_label_formatter(&|v| log_tick(*v))
+                .draw()
+                .map_err(err)?;
+            for g in 0..groups.len() {
+                let colour = series_colour(g);
+                let pts: Vec<(f64, f64)> = cost
+                    .iter()
+                    .filter(|c| c.0 == g)
+                    .map(|c| (c.1, c.2))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+                    .map_err(err)?;
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                    .map_err(err)?;
+            }
         }
         root.present().map_err(err)?;
     }
