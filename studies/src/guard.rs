@@ -92,7 +92,7 @@ pub enum GuardError {
 pub fn estimate_elements_bounded(scene: &Scene, bound: u64) -> Result<u64, u64> {
     // Triangulated cells make at least `per_cell` elements each (pentagons one more).
     let per_cell = scene.mesh.cells.per_cell();
-    let cells = count_cells(scene, (bound / per_cell).saturating_add(1))?;
+    let cells = count_cells(scene, (bound / per_cell).saturating_add(1)).map_err(|_| bound)?;
     let elements = cells.saturating_mul(per_cell);
     if elements > bound {
         Err(bound)

@@ -69,7 +69,7 @@ fn committed_reports_render_the_same_from_their_results() {
             );
         }
         for (name, svg) in &svgs {
-            if name == "pressure_time.svg" || name == "frames.svg" {
+            if name == "pressure_time.svg" || name == "frames.svg" || name == "limit_load.svg" {
                 continue;
             }
             let committed = std::fs::read_to_string(dir.join(name)).unwrap();

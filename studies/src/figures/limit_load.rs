@@ -191,8 +191,11 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     }
     md.push('\n');
 
+    // The figure needs the case histories; rendered from the results table alone (the committed
+    // reports' check, the findings' values) the section keeps its text and the link the report
+    // writes after a figure (`report::render`), and has no SVG.
     if cx.histories.height() == 0 {
-        md.push_str("No histories.\n\n");
+        md.push_str("![limit-load](limit_load.svg)\n\n");
         return Ok(Section {
             markdown: md,
             svg: None,
