@@ -89,6 +89,8 @@ pub struct Elements {
     /// mean pressure (the mixed discretisation of crossed triangles; see
     /// [`Elements::set_cells`]). An element alone in its cell has its own index.
     pub cell: Vec<u32>,
+    /// Whether [`Elements::set_cells`] made any cell of more than one element.
+    mixing: bool,
 
     // --- kinematic state ---
     /// Centroid position c, m.
@@ -205,6 +207,7 @@ impl Elements {
             self.len(),
             "cells must cover the elements"
         );
+        self.mixing = sizes.iter().any(|&n| n > 1);
         let mut i = 0;
         for &n in sizes {
             assert!((1..=MAX_CELL).contains(&n), "a cell of {n} elements");
@@ -230,6 +233,13 @@ impl Elements {
         for k in lo..hi {
             self.cell[k] = k as u32;
         }
+    }
+
+    /// True if some mixing cell has more than one element (else the element stage takes each
+    /// element alone, without looking for cells). Stays true once set, even after every cell
+    /// has been dissolved.
+    pub fn has_cells(&self) -> bool {
+        self.mixing
     }
 
     /// Number of elements.

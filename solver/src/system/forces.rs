@@ -219,6 +219,14 @@ impl ElementStage<'_> {
             kick: KickPowers::default(),
         };
         let n = el.len();
+        if !el.has_cells() {
+            for i in 0..n {
+                let (eps, stretch) = self.kinematics::<LOG>(el, i, &mut sums);
+                let sigma = self.material(el, law, i, eps, &mut sums, splits);
+                self.finish(el, i, &sigma, stretch.as_ref(), &mut sums);
+            }
+            return sums;
+        }
         let mut start = 0;
         while start < n {
             let mut end = start + 1;
