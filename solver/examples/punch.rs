@@ -4,12 +4,18 @@
 //!
 //! `cargo run --release -p indent-solver --example punch -- phi=0 density=4 cells=crossed`
 //!
-//! Keys (defaults in brackets): `phi` friction angle, degrees [0]; `density` [4]; `cells`
-//! squares|crossed|mixed [crossed]; `penalty` bond penalty / E [50]; `layer` thickness and half-width, m
-//! [10]; `depth` final penetration, m [0.1]; `speed` m/s [1]; `alpha` local damping [0.8];
-//! `every` print interval, m [0.005]; `stiffness` indenter contact penalty, Pa [1e10]; `young` factor on E [1];
-//! `strain` log|biot [log]; `rough` 1 keeps the scene's frictional, cohesive
-//! contact [0: smooth]; `jitter` fan-vertex jitter [0]; `fine` fine zone in half-widths [3].
+//! Keys (defaults in brackets):
+//! * `phi` friction angle, degrees [0]; `density` [4]; `cells` squares|crossed|mixed [crossed];
+//!   `jitter` fan-vertex jitter [0]; `fine` fine zone in half-widths [3];
+//! * `penalty` bond penalty / E [50]; `young` factor on E [1]; `strain` log|biot [log];
+//! * `layer` thickness and half-width, m [10]; `depth` final penetration, m [0.1]; `speed` m/s
+//!   [1]; `alpha` local damping [0.8]; `safety` time-step factor [0.8];
+//! * `stiffness` indenter contact penalty, Pa [1e10]; `rough` 1 keeps the scene's frictional,
+//!   cohesive contact [0: smooth];
+//! * `every` print interval, m [0.005].
+//!
+//! Environment: `PROFILE=1` prints the pressure under the punch at the end; `POLYGONS=FILE`
+//! writes every element's equivalent plastic strain and deformed polygon, and the indenter.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::material::Mode;
@@ -31,6 +37,7 @@ fn main() {
     let mut rough = false;
     let mut jitter = 0.0;
     let mut fine_zone = 3.0;
+    let mut safety = 0.8;
     for arg in std::env::args().skip(1) {
         let (k, v) = arg.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -56,6 +63,7 @@ fn main() {
             "rough" => rough = x() != 0.0,
             "jitter" => jitter = x(),
             "fine" => fine_zone = x(),
+            "safety" => safety = x(),
             "strain" => {
                 strain = match v {
                     "log" => solver::StrainMeasure::Log,
@@ -84,6 +92,7 @@ fn main() {
     s.mesh.cells = cells;
     s.mesh.jitter = jitter;
     s.mesh.fine_zone = fine_zone;
+    s.numerics.safety_factor = safety;
     s.bond.penalty_factor = penalty;
     s.indenter.stiffness = stiffness;
     s.material.young *= young_scale;
