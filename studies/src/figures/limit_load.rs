@@ -32,6 +32,9 @@ pub fn prandtl(c: f64, phi_deg: f64) -> f64 {
     c * (nq - 1.0) / phi.tan()
 }
 
+/// The smallest observed order from which the plateau is extrapolated.
+const MIN_ORDER: f64 = 0.5;
+
 /// One series: its label (the non-density axes) and its rows, coarse to fine.
 struct Group {
     label: String,
@@ -77,9 +80,9 @@ fn series(cx: &Context, h: &[f64]) -> Result<Vec<Group>> {
 
 /// The section: the table (classical value, plateau, its ratio, the plateau check, cost), the
 /// observed order per series, and the figure. Exports `limit_load.classical_mpa[SELECTOR]` per
-/// series, and `limit_load.order[SELECTOR]` and `limit_load.extrapolated_ratio[SELECTOR]` where
-/// an order is observed (SELECTOR: the series' non-density axes by short name, `a=v,b=w`; empty
-/// brackets are left out).
+/// series, `limit_load.order[SELECTOR]` where an order is observed and
+/// `limit_load.extrapolated_ratio[SELECTOR]` where it is at least [`MIN_ORDER`] (SELECTOR: the
+/// series' non-density axes by short name, `a=v,b=w`; empty brackets are left out).
 pub(super) fn section(cx: &Context) -> Result<Section> {
     let cases = cx.study.expand()?;
     let index = f64s(cx.df, "case")?;
@@ -179,6 +182,16 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
             .collect::<Vec<_>>()
             .join(" → ");
         match fit {
+            // Below order 0.5 the differences barely shrink: not yet asymptotic, and the
+            // extrapolation would run away.
+            Some((q, _)) if q < MIN_ORDER => {
+                values.push((name("order"), q));
+                let _ = writeln!(
+                    md,
+                    "| {} | {list} | {q:.2} | — (order below {MIN_ORDER}) |",
+                    s.label
+                );
+            }
             Some((q, x)) => {
                 values.push((name("order"), q));
                 values.push((name("extrapolated_ratio"), x));
