@@ -108,17 +108,7 @@ fn main() {
     s.run.end_time = 10.0 * depth / speed;
     s.run.end_penetration = Some(depth);
     s.run.output_interval = every / speed;
-    let c = s.plastic.cohesion;
-    let reference = if phi == 0.0 {
-        (2.0 + std::f64::consts::PI) * c
-    } else {
-        let t = phi.to_radians().tan();
-        let nq = (std::f64::consts::PI * t).exp()
-            * (std::f64::consts::FRAC_PI_4 + 0.5 * phi.to_radians())
-                .tan()
-                .powi(2);
-        c * (nq - 1.0) / t
-    };
+    let reference = solver::material::prandtl_bearing_capacity(s.plastic.cohesion, phi);
     let mut sim = Simulation::new(&s).unwrap();
     let n = sim.system().elements().len();
     let surface = sim.penetration();

@@ -92,13 +92,17 @@ impl Simulation {
         let spec = scene.quadtree();
         let (_, h) = spec.effective_domain();
         let cells = quadtree_layer(&spec);
+        // Elements per mixing cell: a fanned polygon makes one triangle per vertex.
+        let sizes: Vec<usize> = match scene.mesh.cells {
+            Cells::Mixed => cells.polygons.iter().map(Vec::len).collect(),
+            Cells::Squares | Cells::Crossed => Vec::new(),
+        };
         let mesh = match scene.mesh.cells {
-            Cells::Squares => cells.clone(),
+            Cells::Squares => cells,
             Cells::Crossed | Cells::Mixed => cells.fanned_jittered(scene.mesh.jitter),
         };
         let mut system = System::new(&mesh, scene.material, scene.bond, scene.numerics);
-        if scene.mesh.cells == Cells::Mixed {
-            let sizes: Vec<usize> = cells.polygons.iter().map(Vec::len).collect();
+        if !sizes.is_empty() {
             system.elements_mut().set_cells(&sizes);
         }
         let tol = 1e-9 * h;

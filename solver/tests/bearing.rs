@@ -39,10 +39,7 @@ use solver::{Cells, Damping, Scene, Simulation, Status, StrainMeasure};
 
 /// Prandtl's `c N_c` for cohesion `c` (Pa) and friction angle `phi_deg` (degrees), Pa.
 fn prandtl(c: f64, phi_deg: f64) -> f64 {
-    let phi = phi_deg.to_radians();
-    let nq = (std::f64::consts::PI * phi.tan()).exp()
-        * (std::f64::consts::FRAC_PI_4 + 0.5 * phi).tan().powi(2);
-    c * (nq - 1.0) / phi.tan()
+    solver::material::prandtl_bearing_capacity(c, phi_deg)
 }
 
 /// The quasi-static punch scene at mesh `density`, indenter speed `velocity` (m/s), run to
@@ -214,11 +211,10 @@ fn peak(history: &[HistoryRow]) -> (f64, f64) {
 /// stiffer, whose plateau forms by 3 mm, gives 1.09 at density 4).
 #[test]
 fn mixed_tresca_plateau_converges() {
-    let reference = (2.0 + std::f64::consts::PI) * 1.5e6;
+    let reference = prandtl(1.5e6, 0.0);
     let mut peaks = Vec::new();
     for density in [2.0, 4.0, 8.0] {
         let s = flowing(0.0, density, 50.0, 0.05);
-        assert!((prandtl(s.plastic.cohesion, 1e-9) - reference).abs() < 1e-3 * reference);
         let out = Simulation::new(&s).unwrap().run(&mut Silent);
         assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
         let (p, at) = peak(&out.history);

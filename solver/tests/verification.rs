@@ -329,6 +329,19 @@ fn vibrating_block(integ: IntegratorParams) -> System {
     sys
 }
 
+/// Largest relative change of KE + PE from its value after the first step, over `steps` steps.
+fn worst_energy_drift(sys: &mut System, steps: u64) -> Real {
+    let mut worst: Real = 0.0;
+    let mut e0 = None;
+    for _ in 0..steps {
+        sys.step().unwrap();
+        let e = sys.energies().mechanical();
+        let e0 = *e0.get_or_insert(e);
+        worst = worst.max(relative(e, e0));
+    }
+    worst
+}
+
 /// Energy conservation: the undamped vibrating block keeps KE + PE within 0.5% of its initial value
 /// at every one of 20,000 steps.
 #[test]
@@ -337,14 +350,7 @@ fn undamped_vibration_conserves_energy() {
         energy_interval: 1,
         ..IntegratorParams::default()
     });
-    let mut worst: Real = 0.0;
-    let mut e0 = None;
-    for _ in 0..20_000 {
-        sys.step().unwrap();
-        let e = sys.energies().mechanical();
-        let e0 = *e0.get_or_insert(e);
-        worst = worst.max(relative(e, e0));
-    }
+    let worst = worst_energy_drift(&mut sys, 20_000);
     eprintln!("undamped vibration: worst relative energy drift {worst:.2e} over 20000 steps");
     assert!(worst < 0.005);
 }
@@ -536,14 +542,7 @@ fn mixed_cells_conserve_energy() {
         sys.elements_mut()
             .set_affine(i, &Vec2::zeros(), &b, &Vec2::zeros(), &Mat2::zeros());
     }
-    let mut worst: Real = 0.0;
-    let mut e0 = None;
-    for _ in 0..20_000 {
-        sys.step().unwrap();
-        let e = sys.energies().mechanical();
-        let e0 = *e0.get_or_insert(e);
-        worst = worst.max(relative(e, e0));
-    }
+    let worst = worst_energy_drift(&mut sys, 20_000);
     eprintln!("mixed cells: worst relative energy drift {worst:.2e} over 20000 steps");
     assert!(worst < 0.005);
 }

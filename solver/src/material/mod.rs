@@ -9,7 +9,8 @@ mod plastic;
 
 pub use elastic::Elastic;
 pub use plastic::{
-    Flow, Mode, Plastic, PlasticState, Principal, YieldLimits, principal, principal_values, ucs,
+    Flow, Mode, Plastic, PlasticState, Principal, YieldLimits, prandtl_bearing_capacity, principal,
+    principal_values, ucs,
 };
 
 use crate::math::{Mat2, Real};

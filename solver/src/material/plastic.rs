@@ -879,6 +879,21 @@ fn power_corner(
     e
 }
 
+/// Prandtl's bearing capacity `c N_c` (Pa) of a weightless Mohr–Coulomb half-space under a strip
+/// punch, for cohesion `c` (Pa) and friction angle `phi_deg` (degrees): `N_c = (N_q − 1) cot φ`,
+/// `N_q = e^{π tan φ} tan²(45° + φ/2)`, and its limit `(2 + π) c` at φ = 0 (Tresca). Smooth and
+/// rough punches agree for the weightless half-space. For the paper's c = 1.5 MPa and φ = 30°,
+/// 45.2 MPa.
+pub fn prandtl_bearing_capacity(c: Real, phi_deg: Real) -> Real {
+    if phi_deg.abs() < 1e-9 {
+        return (2.0 + std::f64::consts::PI) * c;
+    }
+    let phi = phi_deg.to_radians();
+    let nq = (std::f64::consts::PI * phi.tan()).exp()
+        * (std::f64::consts::FRAC_PI_4 + 0.5 * phi).tan().powi(2);
+    c * (nq - 1.0) / phi.tan()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

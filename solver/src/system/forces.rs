@@ -221,9 +221,7 @@ impl ElementStage<'_> {
         let n = el.len();
         if !el.has_cells() {
             for i in 0..n {
-                let (eps, stretch) = self.kinematics::<LOG>(el, i, &mut sums);
-                let sigma = self.material(el, law, i, eps, &mut sums, splits);
-                self.finish(el, i, &sigma, stretch.as_ref(), &mut sums);
+                self.single::<L, LOG>(el, law, i, &mut sums, splits);
             }
             return sums;
         }
@@ -234,15 +232,28 @@ impl ElementStage<'_> {
                 end += 1;
             }
             if end - start == 1 {
-                let (eps, stretch) = self.kinematics::<LOG>(el, start, &mut sums);
-                let sigma = self.material(el, law, start, eps, &mut sums, splits);
-                self.finish(el, start, &sigma, stretch.as_ref(), &mut sums);
+                self.single::<L, LOG>(el, law, start, &mut sums, splits);
             } else {
                 self.mixed::<L, LOG>(el, law, start..end, &mut sums, splits);
             }
             start = end;
         }
         sums
+    }
+
+    /// An element alone: its strain, its law and its force.
+    #[inline(always)]
+    fn single<L: ConstitutiveLaw, const LOG: bool>(
+        &self,
+        el: &mut Elements,
+        law: &L,
+        i: usize,
+        sums: &mut ElementSums,
+        splits: &mut Vec<SplitRequest>,
+    ) {
+        let (eps, stretch) = self.kinematics::<LOG>(el, i, sums);
+        let sigma = self.material(el, law, i, eps, sums, splits);
+        self.finish(el, i, &sigma, stretch.as_ref(), sums);
     }
 
     /// A mixing cell (elements `range`, at most [`MAX_CELL`]): each element keeps its deviatoric

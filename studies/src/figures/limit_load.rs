@@ -9,8 +9,8 @@
 //! for the weightless case).
 
 use super::plot::{
-    LABEL, LOG_LABELS, SIZE, TITLE, err, legend, light_grid, log_range, log_tick, series_colour,
-    tick, zero_range,
+    LABEL, SIZE, TITLE, err, legend, light_grid, log_log_mesh, log_range, series_colour, tick,
+    zero_range,
 };
 use super::{Context, Section};
 use crate::markdown::{Fmt, markdown_table};
@@ -20,17 +20,6 @@ use anyhow::Result;
 use plotters::prelude::*;
 use polars::prelude::*;
 use std::fmt::Write as _;
-
-/// Prandtl's bearing capacity `c N_c` (Pa) for cohesion `c` (Pa) and friction angle `phi_deg`.
-pub fn prandtl(c: f64, phi_deg: f64) -> f64 {
-    if phi_deg.abs() < 1e-9 {
-        return (2.0 + std::f64::consts::PI) * c;
-    }
-    let phi = phi_deg.to_radians();
-    let nq = (std::f64::consts::PI * phi.tan()).exp()
-        * (std::f64::consts::FRAC_PI_4 + 0.5 * phi).tan().powi(2);
-    c * (nq - 1.0) / phi.tan()
-}
 
 /// The smallest observed order from which the plateau is extrapolated.
 const MIN_ORDER: f64 = 0.5;
@@ -90,7 +79,8 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
         .iter()
         .map(|&k| {
             let s = &cases[k as usize].scene;
-            prandtl(s.plastic.cohesion, s.plastic.friction_deg) / 1e6
+            solver::material::prandtl_bearing_capacity(s.plastic.cohesion, s.plastic.friction_deg)
+                / 1e6
         })
         .collect();
     let h = f64s(cx.df, "h_m")?;
@@ -227,8 +217,8 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
 
 /// Left: `p / p_classical` against penetration for every case (one colour per series, darker
 /// for finer meshes). Middle: the plateau ratio against the fine element size, one line per
-/// series (log–log). Right: speed against accuracy, the error `|plateau / classical − 1|` against the wall
-/// time, log–log, one line per series.
+/// series (log–log). Right: speed against accuracy, the error `|plateau / classical − 1|`
+/// against the wall time, log–log, one line per series.
 #[allow(clippy::too_many_arguments)]
 fn render(
     cx: &Context,
@@ -330,19 +320,7 @@ fn render(
                 .y_label_area_size(60)
                 .build_cartesian_2d((hx0..hx1).log_scale(), (r0..r1).log_scale())
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .light_line_style(light_grid())
-                .x_desc("fine element size h (m)")
-                .y_desc("plateau / classical")
-                .label_style(LABEL)
-                .axis_desc_style(LABEL)
-                .x_labels(LOG_LABELS)
-                .y_labels(LOG_LABELS)
-                .x_label_formatter(&|v| log_tick(*v))
-                .y_label_formatter(&|v| log_tick(*v))
-                .draw()
-                .map_err(err)?;
+            log_log_mesh(&mut chart, "fine element size h (m)", "plateau / classical")?;
             chart
                 .draw_series(LineSeries::new(
                     [(hx0, 1.0), (hx1, 1.0)],
@@ -357,16 +335,7 @@ fn render(
                     .map(|&i| (h[i], ratio[i]))
                     .filter(|p| p.1.is_finite())
                     .collect();
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                    .map_err(err)?
-                    .label(s.label.clone())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
-                    });
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
-                    .map_err(err)?;
+                line_with_points(&mut chart, &pts, colour, Some(&s.label))?;
             }
             legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
@@ -377,19 +346,7 @@ fn render(
                 .y_label_area_size(60)
                 .build_cartesian_2d((wx0..wx1).log_scale(), (ey0..ey1).log_scale())
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .light_line_style(light_grid())
-                .x_desc("wall time (s)")
-                .y_desc("|plateau / classical − 1|")
-                .label_style(LABEL)
-                .axis_desc_style(LABEL)
-                .x_labels(LOG_LABELS)
-                .y_labels(LOG_LABELS)
-                .x_label_formatter(&|v| log_tick(*v))
-                .y_label_formatter(&|v| log_tick(*v))
-                .draw()
-                .map_err(err)?;
+            log_log_mesh(&mut chart, "wall time (s)", "|plateau / classical − 1|")?;
             for g in 0..groups.len() {
                 let colour = series_colour(g);
                 let pts: Vec<(f64, f64)> = cost
@@ -397,15 +354,32 @@ fn render(
                     .filter(|c| c.0 == g)
                     .map(|c| (c.1, c.2))
                     .collect();
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                    .map_err(err)?;
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
-                    .map_err(err)?;
+                line_with_points(&mut chart, &pts, colour, None)?;
             }
         }
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// A series on a log–log panel: its line (with a legend entry if `label` is given) and a dot per
+/// point.
+fn line_with_points(
+    chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>,
+    pts: &[(f64, f64)],
+    colour: RGBColor,
+    label: Option<&str>,
+) -> Result<()> {
+    let line = chart
+        .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
+        .map_err(err)?;
+    if let Some(label) = label {
+        line.label(label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+        });
+    }
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+        .map_err(err)?;
+    Ok(())
 }
