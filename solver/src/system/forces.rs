@@ -252,7 +252,8 @@ impl ElementStage<'_> {
         splits: &mut Vec<SplitRequest>,
     ) {
         let (eps, stretch) = self.kinematics::<LOG>(el, i, sums);
-        let sigma = self.material(el, law, i, eps, sums, splits);
+        let sigma = self.material(el, law, i, eps, splits);
+        self.book(el, i, &sigma, &eps, sums);
         self.finish(el, i, &sigma, stretch.as_ref(), sums);
     }
 
@@ -260,8 +261,20 @@ impl ElementStage<'_> {
     /// strain, its volumetric strain is the cell's reference-area mean `θ̄ = Σ Aₖ tr εₖ / Σ Aₖ`
     /// (`ε'ₖ = εₖ + ½(θ̄ − tr εₖ) I`), and the stress that makes its force is its own
     /// deviatoric stress plus the cell's mean pressure (`σ*ₖ = σₖ + (p̄ − ½ tr σₖ) I`, `p̄` the
-    /// area mean of `½ tr σ`). That is the derivative of the energy `Σ Aₖ w(ε'ₖ)`, so the ledger
-    /// stays exact; an elastic cell has `σ* = σ`.
+    /// area mean of `½ tr σ`). That is the derivative of the energy `Σ Aₖ w(ε'ₖ − εpₖ)`, so the
+    /// ledger stays exact; an elastic cell has `σ* = σ`.
+    ///
+    /// When an element of the cell flowed in this step, the cell also shares its plastic
+    /// volumetric strain: every element's `tr εp` becomes the area mean, its deviatoric plastic
+    /// strain stays its own. Its pressure is then the cell's `p̄`, so `σ*` is its stress and the
+    /// next step's return starts from the pressure the cell carries. This is FLAC's mixed
+    /// discretisation, which stores the averaged isotropic stress after each update (Marti &
+    /// Cundall 1982). Without it the volumetric plastic strain of a dilatant flow (φ > 0,
+    /// associated) differs between the elements of a cell while their total volumetric strain
+    /// is shared, so the elastic volumetric strain of the elements that dilate most turns
+    /// compressive and hardens them: the φ = 30° punch on a stiff layer rose to 1.40 c N_c
+    /// instead of 1.10 at density 2. The elastic energy the averaging releases,
+    /// `½(λ + μ)(tr εpₖ − mean)²` per unit area of each element, is booked as dissipation.
     #[inline(always)]
     fn mixed<L: ConstitutiveLaw, const LOG: bool>(
         &self,
@@ -281,15 +294,44 @@ impl ElementStage<'_> {
         }
         let theta = trace / area;
         let mut pressure = 0.0;
+        let mut mixed = [Mat2::zeros(); MAX_CELL];
+        let mut flowed = false;
         for (k, i) in range.clone().enumerate() {
             let eps = strain[k].0;
-            let eps = eps + Mat2::identity() * (0.5 * (theta - eps.trace()));
-            sigma[k] = self.material(el, law, i, eps, sums, splits);
+            mixed[k] = eps + Mat2::identity() * (0.5 * (theta - eps.trace()));
+            let before = el.plastic[i].plastic_strain;
+            sigma[k] = self.material(el, law, i, mixed[k], splits);
+            flowed |= el.plastic[i].plastic_strain != before;
             pressure += el.area[i] * 0.5 * sigma[k].trace();
         }
         let pressure = pressure / area;
+        if flowed {
+            // The cell's plastic volumetric strain is shared, as its volumetric strain is:
+            // every element takes the area mean of tr εp (its deviatoric part is its own).
+            // That equalises the elements' pressures (each becomes the cell's p̄, so the force
+            // below is unchanged) and releases ½(λ + μ)(tr εp − mean)² per unit area of each,
+            // booked as dissipation.
+            let bulk = law.elastic().lambda() + law.elastic().shear_modulus();
+            let mean = range
+                .clone()
+                .map(|i| el.area[i] * el.plastic[i].plastic_strain.trace())
+                .sum::<Real>()
+                / area;
+            for i in range.clone() {
+                let state = &mut el.plastic[i];
+                let d = mean - state.plastic_strain.trace();
+                state.plastic_strain += Mat2::identity() * (0.5 * d);
+                state.dissipation += 0.5 * bulk * d * d;
+            }
+        }
         for (k, i) in range.enumerate() {
             let s = sigma[k] + Mat2::identity() * (pressure - 0.5 * sigma[k].trace());
+            if flowed {
+                el.stress[i] = s;
+                self.book(el, i, &s, &mixed[k], sums);
+            } else {
+                self.book(el, i, &sigma[k], &mixed[k], sums);
+            }
             self.finish(el, i, &s, strain[k].1.as_ref(), sums);
         }
     }
@@ -329,11 +371,9 @@ impl ElementStage<'_> {
         law: &L,
         i: usize,
         eps: Mat2,
-        sums: &mut ElementSums,
         splits: &mut Vec<SplitRequest>,
     ) -> Mat2 {
         let elastic = law.elastic();
-        let area = el.area[i];
         let state: &mut PlasticState = &mut el.plastic[i];
         let trial = elastic.stress(&state.elastic_strain(&eps));
         let (sigma, split) = match self.dt {
@@ -352,12 +392,6 @@ impl ElementStage<'_> {
             }
             None => (trial, None),
         };
-        if self.energy {
-            sums.energy += 0.5 * area * ddot(&sigma, &(eps - state.plastic_strain));
-            if self.dt.is_some() {
-                sums.dissipation += area * state.dissipation;
-            }
-        }
         el.strain[i] = eps;
         el.stress[i] = sigma;
         if let Some((mode, d1, d2)) = split {
@@ -369,6 +403,19 @@ impl ElementStage<'_> {
             });
         }
         sigma
+    }
+
+    /// Books the stored energy `½ A σ : (ε − εp)` and the plastic dissipation of element `i`
+    /// (when the pass sums energies).
+    #[inline(always)]
+    fn book(&self, el: &Elements, i: usize, sigma: &Mat2, eps: &Mat2, sums: &mut ElementSums) {
+        if self.energy {
+            let (area, state) = (el.area[i], &el.plastic[i]);
+            sums.energy += 0.5 * area * ddot(sigma, &(eps - state.plastic_strain));
+            if self.dt.is_some() {
+                sums.dissipation += area * state.dissipation;
+            }
+        }
     }
 
     /// The internal force `G −= A R T` of element `i` from the stress `sigma` (T conjugate to U:
