@@ -55,14 +55,21 @@ pub struct Shapes {
 }
 
 impl Shapes {
-    /// Places every element of `el`.
-    pub fn build(&mut self, el: &Elements) {
+    /// Places every element of `el` that has a free edge (`free[i] != 0`). An element without
+    /// one cannot touch anything (every half-edge test skips it), so it gets no vertices and an
+    /// empty box, which every box test rejects: in an intact layer only the surface is placed.
+    pub fn build(&mut self, el: &Elements, free: &[u64]) {
         self.start.clear();
         self.points.clear();
         self.faces.clear();
         self.boxes.clear();
+        let empty = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
         for i in 0..el.len() {
             self.start.push(self.points.len() as u32);
+            if free[i] == 0 {
+                self.boxes.push(empty);
+                continue;
+            }
             let first = self.points.len();
             self.points
                 .extend(el.ref_polygon(i).iter().map(|x| el.place(i, x)));

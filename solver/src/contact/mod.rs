@@ -205,7 +205,7 @@ impl Contacts {
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.applied.clear();
         if !self.broad.pairs.is_empty() || !self.broad.near_indenter.is_empty() {
-            self.shapes.build(el);
+            self.shapes.build(el, &self.free);
         }
         // Detect: every half-edge of either element of a candidate pair against the other.
         scratch.found.clear();
