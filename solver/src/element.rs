@@ -255,21 +255,19 @@ impl Elements {
     /// Size measure for the time step: area over longest edge (the side of a square; small for
     /// slivers), m.
     pub fn step_measure(&self, i: usize) -> Real {
-        let p = &self.polygons[i];
-        let longest = (0..p.len())
-            .map(|k| (p[(k + 1) % p.len()] - p[k]).norm())
-            .fold(0.0, Real::max);
-        if longest > 0.0 {
-            self.area[i] / longest
-        } else {
-            0.0
-        }
+        self.measure(i, &Mat2::identity())
     }
 
     /// [`Elements::step_measure`] of the deformed placement: `A det F / longest edge of F·p`
     /// (0 for an inverted element).
     pub fn deformed_step_measure(&self, i: usize) -> Real {
-        let (p, f) = (&self.polygons[i], &self.f[i]);
+        self.measure(i, &self.f[i])
+    }
+
+    /// `A det f / longest edge of f·p` of element `i` (0 if inverted or degenerate); with
+    /// `f = I` (exact in floating point) the reference measure.
+    fn measure(&self, i: usize, f: &Mat2) -> Real {
+        let p = &self.polygons[i];
         let longest = (0..p.len())
             .map(|k| (f * (p[(k + 1) % p.len()] - p[k])).norm())
             .fold(0.0, Real::max);

@@ -314,18 +314,19 @@ mod tests {
     /// Specs that exercise clipping: the paper case, and odd sizes with a non-integer density
     /// (remainders at the right side and the base, including sliver-prone ones).
     fn specs() -> Vec<QuadtreeSpec> {
+        let odd = QuadtreeSpec {
+            half_width: 7.3,
+            thickness: 5.1,
+            indenter_half_width: 0.37,
+            density: 3.7,
+            fine_zone: 2.0,
+            grading: 0.4,
+            corner_levels: 0,
+        };
         vec![
             QuadtreeSpec::default(),
             with_density(5.0),
-            QuadtreeSpec {
-                half_width: 7.3,
-                thickness: 5.1,
-                indenter_half_width: 0.37,
-                density: 3.7,
-                fine_zone: 2.0,
-                grading: 0.4,
-                corner_levels: 0,
-            },
+            odd,
             QuadtreeSpec {
                 half_width: 20.1,
                 thickness: 12.9,
@@ -340,13 +341,8 @@ mod tests {
                 ..with_density(5.0)
             },
             QuadtreeSpec {
-                half_width: 7.3,
-                thickness: 5.1,
-                indenter_half_width: 0.37,
-                density: 3.7,
-                fine_zone: 2.0,
-                grading: 0.4,
                 corner_levels: 1,
+                ..odd
             },
         ]
     }
