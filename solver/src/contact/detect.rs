@@ -63,10 +63,13 @@ impl Shapes {
         self.points.clear();
         self.faces.clear();
         self.boxes.clear();
-        let empty = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
-        for i in 0..el.len() {
+        let empty = (
+            Vec2::repeat(Real::INFINITY),
+            Vec2::repeat(Real::NEG_INFINITY),
+        );
+        for (i, &mask) in free.iter().enumerate().take(el.len()) {
             self.start.push(self.points.len() as u32);
-            if free[i] == 0 {
+            if mask == 0 {
                 self.boxes.push(empty);
                 continue;
             }
