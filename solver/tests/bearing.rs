@@ -24,15 +24,20 @@
 //! q_ult: the bonds then take the discontinuities elastically instead of plastically, so the
 //! penalty is not a parameter to tune to Prandtl.
 //!
-//! [`punch_pressure_falls_towards_prandtl_with_refinement`] asserts what holds now on squares;
-//! [`prandtl_bearing_capacity`] is the classical check itself on squares, ignored.
+//! [`punch_pressure_falls_towards_prandtl_with_refinement`] asserts what holds now on squares.
 //!
 //! **Mixed crossed triangles** (`mesh.cells = "mixed"`: each cell fanned into triangles that share
-//! the cell's volumetric strain, fan vertices jittered) with the logarithmic strain form the
-//! mechanism: the tests from [`mixed_tresca_plateau_converges`] on check them on a 20 m layer
-//! (doubling it to 40 m moves the Tresca plateau by 0.5%). At φ = 30° the layer needs a roller on
-//! its far side ([`prandtl_domain_is_large_enough_with_a_roller`]): the associated flow dilates,
-//! and a free edge lets the layer spread.
+//! the cell's volumetric strain and plastic volumetric strain, fan vertices jittered) with the
+//! logarithmic strain form the mechanism, on a 20 m layer (doubling it to 40 m moves the Tresca
+//! plateau by 0.5%). At φ = 30° the layer needs a roller on its far side
+//! ([`prandtl_domain_is_large_enough_with_a_roller`]): the associated flow dilates, and a free
+//! edge lets the layer spread.
+//!
+//! The classical values are small-deformation limits. At the paper's stiffness the punch sinks
+//! 2–5 cm before the mechanism forms, and the load then includes the hardening of the deforming
+//! geometry ([`mixed_tresca_plateau_converges`]). On a layer ten times stiffer the mechanism forms
+//! within millimetres, and refining the singular punch corner converges both limits to within
+//! 5%: [`tresca_limit_converges_at_the_corner`] and [`prandtl_bearing_capacity`].
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::material::Mode;
@@ -130,27 +135,52 @@ fn punch_pressure_falls_towards_prandtl_with_refinement() {
     assert!(q8 < 0.85 * q4, "refinement does not lower it: {q4} -> {q8}");
 }
 
-/// The classical check: at density 8 the limit pressure (mean over the last 20 mm of 0.15 m
-/// penetration) is within 15% of c N_c = 45.2 MPa and varies by less than 5% over those 20 mm.
+/// Prandtl's c N_c = 45.2 MPa at the paper's c and φ = 30° (associated flow), in the
+/// small-deformation limit, converged by refining the singular punch corner: on the stiff layer
+/// of [`stiff`] at 0.125 m/s, with corner levels 0, 1 and 2, over 1.2–1.8 cm of penetration
+/// (after the mechanism has formed at about 0.8 cm):
 ///
-/// Fails at present: no plateau forms and the pressure is well above 2 q_ult (see the module
-/// doc for the cause: the intact elastic bonds lock the mechanism).
+/// * the work-equation pressure ([`plastic_pressure`]) falls monotonically with refinement and
+///   lies within 5% of c N_c at the finest level;
+/// * the contact pressure is lower at the finest level than at the coarsest and stays above
+///   c N_c (it need not fall at every level: the share of the work that local damping takes
+///   grows as the corner elements get smaller);
+/// * the energy balance closes within 1% throughout.
+///
+/// This is the check that used to be ignored here: on squares the bonds lock the mechanism
+/// ([`punch_pressure_falls_towards_prandtl_with_refinement`]), and on mixed cells it passed c N_c
+/// and kept rising until the cells shared their plastic volumetric strain (1.40 c N_c on this
+/// layer at density 2 without corner levels, 1.08 with).
+///
+/// Measured: work-equation pressure 1.071, 1.057 and 1.043 c N_c; contact pressure 1.083, 1.083
+/// and 1.061; balance error below 5e-3; 51, 100 and 249 s. The steps are equal (observed order
+/// 0.05), so the series is not yet in its asymptotic range and is not extrapolated. Global
+/// refinement does not lower it: without corner levels at 0.25 m/s, densities 2, 4 and 8 give
+/// 1.082, 1.079 and 1.073 (`examples/punch`). At 0.25 m/s an impact overshoot (1.15 at 0.8 cm)
+/// has not died out by 1.2 cm at the finer corners, and local damping takes 4–6% of the work
+/// instead of 2%. The bond penalty barely matters: 10, 50 and 500 E give 1.082, 1.082 and 1.111
+/// at density 2 without corner levels (0.25 m/s).
 #[test]
-#[ignore = "fails on squares: intact penalty bonds lock the Prandtl mechanism (module doc); on mixed crossed triangles with a roller far side φ = 30° passes c N_c and keeps rising (1.43 at 0.1 m, densities 2 and 4)"]
 fn prandtl_bearing_capacity() {
-    let s = scene(8.0, 1.0, 0.15);
-    let q_ult = prandtl(s.plastic.cohesion, s.plastic.friction_deg);
-    let (h, wall) = run(8.0, 1.0, 0.15);
-    let (q, spread) = tail(&h, 0.02);
-    eprintln!(
-        "density 8: {:.2} MPa over the last 20 mm ({:.2} q_ult = {:.2} MPa), spread {:.1}%, wall {wall:.1} s",
-        q / 1e6,
-        q / q_ult,
-        q_ult / 1e6,
-        100.0 * spread
+    let reference = prandtl(1.5e6, 30.0);
+    let mut runs = Vec::new();
+    for levels in [0, 1, 2] {
+        let s = stiff(30.0, levels, 0.125, 0.018, 0.002);
+        runs.push(stiff_limit(&s, 0.012, 0.018, reference));
+    }
+    let (p, c): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.0, r.1)).unzip();
+    let order = ((p[0] - p[1]) / (p[1] - p[2])).log2();
+    eprintln!("φ = 30° work-equation pressures {p:?}, contact {c:?}, observed order {order:.2}");
+    assert!(p[0] > p[1] && p[1] > p[2], "not converging: {p:?}");
+    assert!(
+        c[2] < c[0],
+        "contact pressure not lowered by refinement: {c:?}"
     );
-    assert!((q / q_ult - 1.0).abs() < 0.15, "{q} vs c N_c = {q_ult}");
-    assert!(spread < 0.05, "no plateau: spread {spread}");
+    assert!(c[2] > 1.0, "contact pressure below c N_c: {c:?}");
+    assert!(p[2] < 1.05, "not within 5% at the finest level: {p:?}");
+    for r in &runs {
+        assert!(r.2 < 0.01, "energy balance error {}", r.2);
+    }
 }
 
 /// The reference itself: N_q = 18.40 and N_c = 30.14 at φ = 30° (Prandtl–Reissner tables), and
@@ -210,6 +240,101 @@ fn plastic_pressure(history: &[HistoryRow], a: f64, b: f64, half_width: f64) -> 
     (last.plastic - first.plastic) / ((last.penetration - first.penetration) * half_width)
 }
 
+/// The classical limit-load scene, small-deformation limit: [`flowing`] at density 2 with ten
+/// times the paper's Young's modulus (E/c ≈ 23,000, so the mechanism forms after a few
+/// millimetres, δ/B below 1%, and the geometry barely changes), `corner_levels` extra mesh levels
+/// at the punch edge (the smallest element there is `h_f/2^k`, the refinement the singular corner
+/// of the Prandtl fan needs), the step following the distortion, a roller far side (a half-space
+/// cut at 20 m), punch speed `velocity`, run to `penetration` with history every `every` m.
+fn stiff(phi_deg: f64, corner_levels: u32, velocity: f64, penetration: f64, every: f64) -> Scene {
+    let mut s = flowing(phi_deg, 2.0, 50.0, penetration);
+    if phi_deg > 0.0 {
+        s.plastic.tension = s.plastic.cohesion / phi_deg.to_radians().tan();
+    }
+    s.material.young *= 10.0;
+    s.mesh.corner_levels = corner_levels;
+    s.numerics.track_distortion = true;
+    s.layer.far_side = FarSide::Roller;
+    s.indenter.velocity = velocity;
+    s.run.end_time = 10.0 * penetration / velocity;
+    s.run.output_interval = every / velocity;
+    s
+}
+
+/// Interval-mean contact pressure over the history rows with penetration in `(a, b]` (m), Pa:
+/// the external work over the window per unit punch advance and half-width.
+fn contact_pressure(history: &[HistoryRow], a: f64, b: f64, half_width: f64) -> f64 {
+    let first = history.iter().find(|r| r.penetration >= a - 1e-9).unwrap();
+    let last = history
+        .iter()
+        .rev()
+        .find(|r| r.penetration <= b + 1e-9)
+        .unwrap();
+    (last.external_work - first.external_work)
+        / ((last.penetration - first.penetration) * half_width)
+}
+
+/// Runs [`stiff`] and returns the work-equation pressure ([`plastic_pressure`]) and the contact
+/// pressure ([`contact_pressure`]) over the penetration window `(a, b]`, as fractions of
+/// `reference`, and the largest energy-balance error of the run.
+fn stiff_limit(s: &Scene, a: f64, b: f64, reference: f64) -> (f64, f64, f64) {
+    let out = Simulation::new(s).unwrap().run(&mut Silent);
+    assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
+    let half = 0.5 * s.indenter.width;
+    let power = plastic_pressure(&out.history, a, b, half) / reference;
+    let contact = contact_pressure(&out.history, a, b, half) / reference;
+    let balance = out
+        .history
+        .iter()
+        .map(|r| r.balance_error.abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "φ = {}°, corner levels {}: work-equation pressure {power:.3}, contact pressure {contact:.3} of the classical value over {a}-{b} m; {} elements, {} steps, {:.1} s; largest balance error {balance:.2e}",
+        s.plastic.friction_deg,
+        s.mesh.corner_levels,
+        out.counters.elements_start,
+        out.counters.steps,
+        out.counters.wall_seconds
+    );
+    (power, contact, balance)
+}
+
+/// Tresca's (2 + π)c in the small-deformation limit, converged by refining the singular punch
+/// corner. On the stiff layer of [`stiff`] at 0.3 m/s, with corner levels 1, 2 and 3 (smallest
+/// element 1/16, 1/32 and 1/64 m), over 3–6 mm of penetration (after the mechanism has formed):
+///
+/// * the work-equation pressure (the plastic power per unit punch speed, the quantity of the
+///   upper-bound theorem) falls monotonically with refinement and lies within 5% of (2 + π)c
+///   at the finest level (the 5%, at the finest mesh of a doubling series);
+/// * the contact pressure falls monotonically too and stays above (2 + π)c;
+/// * the energy balance closes within 1% throughout.
+///
+/// Measured: work-equation pressure 1.076, 1.049 and 1.032 (2 + π)c, observed order 0.71,
+/// Richardson-extrapolated 1.005; contact pressure 1.099, 1.074 and 1.057; balance error below
+/// 2e-3. The gap between the two pressures is Cundall's local damping (about 3% of the work),
+/// which the quasi-static limit removes. Without corner refinement the work-equation pressure is
+/// 1.13; with a fourth level it barely moves (`examples/punch`: 1.022 → 1.020 on a free far side),
+/// so the base density 2 then bounds it.
+#[test]
+fn tresca_limit_converges_at_the_corner() {
+    let reference = prandtl(1.5e6, 0.0);
+    let mut runs = Vec::new();
+    for levels in [1, 2, 3] {
+        let s = stiff(0.0, levels, 0.3, 0.006, 0.001);
+        runs.push(stiff_limit(&s, 0.003, 0.006, reference));
+    }
+    let (p, c): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.0, r.1)).unzip();
+    let order = ((p[0] - p[1]) / (p[1] - p[2])).log2();
+    eprintln!("Tresca work-equation pressures {p:?}, contact {c:?}, observed order {order:.2}");
+    assert!(p[0] > p[1] && p[1] > p[2], "not converging: {p:?}");
+    assert!(c[0] > c[1] && c[1] > c[2], "contact not converging: {c:?}");
+    assert!(c[2] > 1.0, "contact pressure below (2+π)c: {c:?}");
+    assert!(p[2] < 1.05, "not within 5% at the finest level: {p:?}");
+    for r in &runs {
+        assert!(r.2 < 0.01, "energy balance error {}", r.2);
+    }
+}
+
 /// Tresca (φ = 0) on mixed crossed triangles with one extra mesh level at the punch edge and the
 /// step following the distortion: the limit plateau converges towards (2 + π)c = 7.71 MPa with
 /// refinement. Over 5 cm of penetration at densities 2, 4 and 8 (h = 0.25, 0.125, 0.0625 m):
@@ -223,9 +348,9 @@ fn plastic_pressure(history: &[HistoryRow], a: f64, b: f64, half_width: f64) -> 
 ///
 /// Measured: peaks 1.168, 1.117 and 1.099 × (2 + π)c (observed order 1.5, extrapolated 1.09);
 /// plastic power 1.121, 1.080 and 1.068. The density-8 bounds sit about 1% above the measured
-/// values, as regression guards. The 5% is not met, and refinement is not what is left:
-/// the pressure under the inner 70% of the punch is (2 + π)c to 0.1% at 5 cm (`examples/punch`
-/// with `PROFILE=1`), and the excess sits
+/// values, as regression guards. At this stiffness the load is not the small-deformation limit
+/// ([`tresca_limit_converges_at_the_corner`] is): the pressure under the inner 70% of the punch
+/// is (2 + π)c to 0.1% at 5 cm (`examples/punch` with `PROFILE=1`), and the excess sits
 /// under the outer 0.1 m, where the material is pushed round the corner and up the punch side.
 /// The load rises with penetration (1.064 at 2–3 cm, 1.099 at 5 cm), as large-deformation
 /// analyses of a punch on weightless Tresca material find (the embedment and the heaved lip lift
@@ -284,14 +409,11 @@ fn mixed_tresca_plateau_converges() {
 /// the limit-load study. With a free far side (a floe of half-width 20 m) the dilation pushes
 /// the edge out and the same punch carries at least 8% less.
 ///
-/// Measured: 64.74 and 64.58 MPa (1.432 and 1.428 c N_c, −0.3%) with the roller; 50.9 MPa on the
-/// free 20 m layer (its peak, at 7 cm), and a free 40 m layer rises to 60.1 MPa, so with free
-/// edges doubling the layer moved the load by 18% (a fine zone of 10 b instead of 3 b changed
-/// neither). The two free-edge curves agree to 5 cm. With the roller the load is 1.43 c N_c and
-/// still rising at 0.1 m at density 4 too (1.430): at φ = 30° the pressure reaches c N_c only
-/// after 4–5 cm, and by then the geometry has changed (the pressure under the corner reaches
-/// 200 MPa); see the continuum issue's note. (The `limit-load` study, at a fixed step factor 0.4
-/// and without the tension cut-off, peaks at 1.380 at density 2.)
+/// Measured: 57.64 and 57.49 MPa (1.275 and 1.272 c N_c, −0.3%, peaks at 8 and 9 cm) with the
+/// roller; 48.5 MPa (1.073) on the free 20 m layer. At the paper's stiffness the pressure
+/// reaches c N_c only after 4–5 cm, when the geometry has changed: the classical value is checked
+/// on a stiffer layer ([`prandtl_limit_converges_at_the_corner`]). Before the mixed cells shared
+/// their plastic volumetric strain the roller runs rose to 1.432 and 1.428 and kept rising.
 #[test]
 fn prandtl_domain_is_large_enough_with_a_roller() {
     let run = |size: f64, far_side: FarSide| {
