@@ -85,8 +85,9 @@ pub struct Elements {
     pub inertia_inv: Vec<Mat2>,
     /// Kinematic constraint flags.
     pub fixity: Vec<Fixity>,
-    /// Mixing cell: consecutive elements with the same value share their volumetric strain and
-    /// mean pressure (the mixed discretisation of crossed triangles; see
+    /// Mixing cell: consecutive elements with the same value share their volumetric strain,
+    /// mean pressure and plastic volumetric strain (the mixed discretisation of crossed
+    /// triangles; see
     /// [`Elements::set_cells`]). An element alone in its cell has its own index.
     pub cell: Vec<u32>,
     /// Whether [`Elements::set_cells`] made any cell of more than one element.

@@ -120,9 +120,9 @@ pub enum Cells {
     /// crossed triangles per square, five per pentagon.
     Crossed,
     /// Crossed triangles with the mixed discretisation of Marti & Cundall (1982): the triangles
-    /// of a cell share the cell's mean volumetric strain and mean pressure, each keeps its own
-    /// deviatoric strain ([`crate::Elements::set_cells`]). A crack through a cell or a split
-    /// dissolves it.
+    /// of a cell share the cell's mean volumetric strain, mean pressure and mean plastic
+    /// volumetric strain, each keeps its own deviatoric strain ([`crate::Elements::set_cells`]).
+    /// A crack through a cell or a split dissolves it.
     Mixed,
 }
 
