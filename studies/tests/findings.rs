@@ -114,8 +114,9 @@ fn quoted(study: &str) -> &'static [f64] {
         "speed-accuracy" => &[2.5, 3.4],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
-        // The 1% criterion of the domain test in solver/tests/bearing.rs.
-        "limit-load" => &[1.0],
+        // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
+        // in solver/tests/bearing.rs.
+        "limit-load" => &[1.0, 5.0],
         _ => &[],
     }
 }
