@@ -162,15 +162,7 @@ fn punch_pressure_falls_towards_prandtl_with_refinement() {
 /// at density 2 without corner levels (0.25 m/s).
 #[test]
 fn prandtl_bearing_capacity() {
-    let reference = prandtl(1.5e6, 30.0);
-    let mut runs = Vec::new();
-    for levels in [0, 1, 2] {
-        let s = stiff(30.0, levels, 0.125, 0.018, 0.002);
-        runs.push(stiff_limit(&s, 0.012, 0.018, reference));
-    }
-    let (p, c): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.0, r.1)).unzip();
-    let order = ((p[0] - p[1]) / (p[1] - p[2])).log2();
-    eprintln!("φ = 30° work-equation pressures {p:?}, contact {c:?}, observed order {order:.2}");
+    let (p, c) = corner_series(30.0, [0, 1, 2], 0.125, (0.012, 0.018), 0.002);
     assert!(p[0] > p[1] && p[1] > p[2], "not converging: {p:?}");
     assert!(
         c[2] < c[0],
@@ -178,9 +170,6 @@ fn prandtl_bearing_capacity() {
     );
     assert!(c[2] > 1.0, "contact pressure below c N_c: {c:?}");
     assert!(p[2] < 1.05, "not within 5% at the finest level: {p:?}");
-    for r in &runs {
-        assert!(r.2 < 0.01, "energy balance error {}", r.2);
-    }
 }
 
 /// The reference itself: N_q = 18.40 and N_c = 30.14 at φ = 30° (Prandtl–Reissner tables), and
@@ -231,13 +220,19 @@ fn peak(history: &[HistoryRow]) -> (f64, f64) {
 /// `ΔD / (b_half Δδ)`, Pa (D the plastic dissipation): the pressure the work equation gives
 /// for the mechanism, without the work that damping takes or elasticity stores.
 fn plastic_pressure(history: &[HistoryRow], a: f64, b: f64, half_width: f64) -> f64 {
+    window_rate(history, a, b, |r| r.plastic) / half_width
+}
+
+/// `ΔE/Δδ` of a ledger entry `energy` (J/m) between the first history row at penetration ≥ `a`
+/// and the last at ≤ `b` (m), N/m.
+fn window_rate(history: &[HistoryRow], a: f64, b: f64, energy: impl Fn(&HistoryRow) -> f64) -> f64 {
     let first = history.iter().find(|r| r.penetration >= a - 1e-9).unwrap();
     let last = history
         .iter()
         .rev()
         .find(|r| r.penetration <= b + 1e-9)
         .unwrap();
-    (last.plastic - first.plastic) / ((last.penetration - first.penetration) * half_width)
+    (energy(last) - energy(first)) / (last.penetration - first.penetration)
 }
 
 /// The classical limit-load scene, small-deformation limit: [`flowing`] at density 2 with ten
@@ -264,14 +259,7 @@ fn stiff(phi_deg: f64, corner_levels: u32, velocity: f64, penetration: f64, ever
 /// Interval-mean contact pressure over the history rows with penetration in `(a, b]` (m), Pa:
 /// the external work over the window per unit punch advance and half-width.
 fn contact_pressure(history: &[HistoryRow], a: f64, b: f64, half_width: f64) -> f64 {
-    let first = history.iter().find(|r| r.penetration >= a - 1e-9).unwrap();
-    let last = history
-        .iter()
-        .rev()
-        .find(|r| r.penetration <= b + 1e-9)
-        .unwrap();
-    (last.external_work - first.external_work)
-        / ((last.penetration - first.penetration) * half_width)
+    window_rate(history, a, b, |r| r.external_work) / half_width
 }
 
 /// Runs [`stiff`] and returns the work-equation pressure ([`plastic_pressure`]) and the contact
@@ -299,6 +287,36 @@ fn stiff_limit(s: &Scene, a: f64, b: f64, reference: f64) -> (f64, f64, f64) {
     (power, contact, balance)
 }
 
+/// The corner-refinement series of a classical limit: [`stiff`] at friction angle `phi_deg`,
+/// speed `velocity`, run to `window.1`, for each of `levels`; asserts every run's energy balance
+/// within 1% and returns the work-equation and contact pressures over `window` (fractions of
+/// the classical value), coarse to fine, after printing them with the observed order.
+fn corner_series(
+    phi_deg: f64,
+    levels: [u32; 3],
+    velocity: f64,
+    window: (f64, f64),
+    every: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let reference = prandtl(1.5e6, phi_deg);
+    let (mut p, mut c) = (Vec::new(), Vec::new());
+    for k in levels {
+        let s = stiff(phi_deg, k, velocity, window.1, every);
+        let (power, contact, balance) = stiff_limit(&s, window.0, window.1, reference);
+        assert!(
+            balance < 0.01,
+            "energy balance error {balance} at corner level {k}"
+        );
+        p.push(power);
+        c.push(contact);
+    }
+    let order = ((p[0] - p[1]) / (p[1] - p[2])).log2();
+    eprintln!(
+        "φ = {phi_deg}°: work-equation pressures {p:?}, contact {c:?}, observed order {order:.2}"
+    );
+    (p, c)
+}
+
 /// Tresca's (2 + π)c in the small-deformation limit, converged by refining the singular punch
 /// corner. On the stiff layer of [`stiff`] at 0.3 m/s, with corner levels 1, 2 and 3 (smallest
 /// element 1/16, 1/32 and 1/64 m), over 3–6 mm of penetration (after the mechanism has formed):
@@ -317,22 +335,11 @@ fn stiff_limit(s: &Scene, a: f64, b: f64, reference: f64) -> (f64, f64, f64) {
 /// so the base density 2 then bounds it.
 #[test]
 fn tresca_limit_converges_at_the_corner() {
-    let reference = prandtl(1.5e6, 0.0);
-    let mut runs = Vec::new();
-    for levels in [1, 2, 3] {
-        let s = stiff(0.0, levels, 0.3, 0.006, 0.001);
-        runs.push(stiff_limit(&s, 0.003, 0.006, reference));
-    }
-    let (p, c): (Vec<f64>, Vec<f64>) = runs.iter().map(|r| (r.0, r.1)).unzip();
-    let order = ((p[0] - p[1]) / (p[1] - p[2])).log2();
-    eprintln!("Tresca work-equation pressures {p:?}, contact {c:?}, observed order {order:.2}");
+    let (p, c) = corner_series(0.0, [1, 2, 3], 0.3, (0.003, 0.006), 0.001);
     assert!(p[0] > p[1] && p[1] > p[2], "not converging: {p:?}");
     assert!(c[0] > c[1] && c[1] > c[2], "contact not converging: {c:?}");
     assert!(c[2] > 1.0, "contact pressure below (2+π)c: {c:?}");
     assert!(p[2] < 1.05, "not within 5% at the finest level: {p:?}");
-    for r in &runs {
-        assert!(r.2 < 0.01, "energy balance error {}", r.2);
-    }
 }
 
 /// Tresca (φ = 0) on mixed crossed triangles with one extra mesh level at the punch edge and the
