@@ -245,11 +245,16 @@ impl Leapfrog {
 /// The local-damping reduction of one force component.
 #[inline(always)]
 pub(crate) fn local_damp(f: Real, v: Real, alpha: Real) -> Real {
-    if v > 0.0 {
-        f - alpha * f.abs()
+    // `f ∓ α|f|` against the sign of v, unchanged at v = 0, written as a product with the sign
+    // (±1 or 0, each product exact) so that it compiles to selects: the velocity signs of a
+    // vibrating layer are random, and six unpredictable branches per element cost more than the
+    // arithmetic.
+    let sign = if v > 0.0 {
+        1.0
     } else if v < 0.0 {
-        f + alpha * f.abs()
+        -1.0
     } else {
-        f
-    }
+        0.0
+    };
+    f - alpha * f.abs() * sign
 }

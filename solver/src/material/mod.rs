@@ -9,8 +9,8 @@ mod plastic;
 
 pub use elastic::Elastic;
 pub use plastic::{
-    Flow, Mode, Plastic, PlasticState, Principal, YieldLimits, prandtl_bearing_capacity, principal,
-    principal_values, ucs,
+    Flow, Friction, Mode, Plastic, PlasticState, Principal, YieldLimits, prandtl_bearing_capacity,
+    principal, principal_values, ucs,
 };
 
 use crate::math::{Mat2, Real};
@@ -67,9 +67,27 @@ impl ConstitutiveLaw for Elastic {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ElasticPlastic {
     /// Elastic constants.
-    pub elastic: Elastic,
+    elastic: Elastic,
     /// Yield, flow and softening.
-    pub plastic: Plastic,
+    plastic: Plastic,
+    /// `plastic`'s friction trigonometry, computed once.
+    friction: Friction,
+}
+
+impl ElasticPlastic {
+    /// The law of `elastic` and `plastic`.
+    pub fn new(elastic: Elastic, plastic: Plastic) -> Self {
+        Self {
+            elastic,
+            plastic,
+            friction: plastic.friction(),
+        }
+    }
+
+    /// Yield, flow and softening.
+    pub fn plastic(&self) -> &Plastic {
+        &self.plastic
+    }
 }
 
 impl ConstitutiveLaw for ElasticPlastic {
@@ -90,13 +108,13 @@ impl ConstitutiveLaw for ElasticPlastic {
         size_factor: Real,
         state: &mut PlasticState,
     ) -> Mat2 {
-        self.plastic.update_from_trial(
+        self.plastic.update_with(
             &self.elastic,
             strain,
             trial,
             principal,
-            dt,
-            size_factor,
+            (dt, size_factor),
+            &self.friction,
             state,
         )
     }

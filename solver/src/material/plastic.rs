@@ -202,6 +202,16 @@ impl PlasticState {
     }
 }
 
+/// `(sin φ, cos φ)` of a law's peak and residual friction angles ([`Plastic::friction`]): the
+/// element stage computes them once per law instead of once per element and step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction {
+    /// Of the peak angle φ.
+    pub peak: (Real, Real),
+    /// Of the residual angle φ_r.
+    pub residual: (Real, Real),
+}
+
 /// The yield parameters in force for one element (peak scaled by the strength scale, or residual).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct YieldLimits {
@@ -421,22 +431,41 @@ impl Plastic {
     /// The parameters in force: peak c and T times `strength_scale` before softening, residual
     /// (unscaled) after.
     pub fn limits(&self, strength_scale: Real, softened: bool) -> YieldLimits {
-        let (c, phi, t, g) = if softened {
+        self.limits_with(strength_scale, softened, &self.friction())
+    }
+
+    /// `(sin φ, cos φ)` of the peak and the residual friction angle, for
+    /// [`Plastic::update_with`].
+    pub fn friction(&self) -> Friction {
+        Friction {
+            peak: self.friction_deg.to_radians().sin_cos(),
+            residual: self.residual_friction_deg.to_radians().sin_cos(),
+        }
+    }
+
+    /// [`Plastic::limits`] with the trigonometry of the friction angles given.
+    #[inline(always)]
+    fn limits_with(
+        &self,
+        strength_scale: Real,
+        softened: bool,
+        friction: &Friction,
+    ) -> YieldLimits {
+        let (c, (sin_friction, cos_friction), t, g) = if softened {
             (
                 self.residual_cohesion,
-                self.residual_friction_deg,
+                friction.residual,
                 self.residual_tension,
                 self.residual_fluidity,
             )
         } else {
             (
                 self.cohesion * strength_scale,
-                self.friction_deg,
+                friction.peak,
                 self.tension * strength_scale,
                 self.fluidity,
             )
         };
-        let (sin_friction, cos_friction) = phi.to_radians().sin_cos();
         YieldLimits {
             cohesion: c,
             sin_friction,
@@ -486,25 +515,50 @@ impl Plastic {
     /// and its principal values `(σa, σb)` (the element stage computes both once and shares them
     /// with the failure criteria).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
     pub fn update_from_trial(
         &self,
         elastic: &Elastic,
         strain: &Mat2,
         trial: &Mat2,
-        (major, minor): (Real, Real),
+        principal: (Real, Real),
         dt: Real,
         strength_scale: Real,
         state: &mut PlasticState,
     ) -> Mat2 {
+        let friction = self.friction();
+        self.update_with(
+            elastic,
+            strain,
+            trial,
+            principal,
+            (dt, strength_scale),
+            &friction,
+            state,
+        )
+    }
+
+    /// As [`Plastic::update_from_trial`], with the friction trigonometry [`Plastic::friction`]
+    /// computed once for all elements; `(dt, strength_scale)` as there.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn update_with(
+        &self,
+        elastic: &Elastic,
+        strain: &Mat2,
+        trial: &Mat2,
+        (major, minor): (Real, Real),
+        (dt, strength_scale): (Real, Real),
+        friction: &Friction,
+        state: &mut PlasticState,
+    ) -> Mat2 {
         let trial = *trial;
-        let mut strength = self.limits(strength_scale, state.softened);
+        let mut strength = self.limits_with(strength_scale, state.softened, friction);
         if strength.shear(major, minor) <= 0.0 && strength.tension_cutoff(major) <= 0.0 {
             return trial;
         }
         if self.softening && !state.softened {
             state.softened = true;
-            strength = self.limits(strength_scale, true);
+            strength = self.limits_with(strength_scale, true, friction);
             if strength.shear(major, minor) <= 0.0 && strength.tension_cutoff(major) <= 0.0 {
                 return trial;
             }

@@ -135,7 +135,7 @@ impl System {
         let elastic = *self.law.elastic();
         self.law = match plastic {
             None => ElementLaw::Elastic(elastic),
-            Some(plastic) => ElementLaw::ElasticPlastic(ElasticPlastic { elastic, plastic }),
+            Some(plastic) => ElementLaw::ElasticPlastic(ElasticPlastic::new(elastic, plastic)),
         };
     }
 
