@@ -2,7 +2,7 @@
 //! slope. Each test's doc comment states the claim, the reference value and the tolerance.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use solver::contact::ContactParams;
+use solver::contact::{ContactMethod, ContactParams};
 use solver::element::{FIX_X, FIX_Y};
 use solver::math::{Real, Vec2, vec2};
 use solver::mesh::{self, Mesh};
@@ -21,69 +21,165 @@ fn join(a: Mesh, b: Mesh) -> Mesh {
     m
 }
 
+/// Both normal formulations.
+const METHODS: [ContactMethod; 2] = [ContactMethod::HalfEdge, ContactMethod::Potential];
+
 /// Undamped, frictionless elastic impact: two bonded 3 × 3 blocks of ice (1 m), 1 mm apart,
 /// approach each other at ±1 m/s (frictionless, because Poisson expansion of the faces against
-/// friction dissipates energy physically). After they have separated, the mechanical energy (kinetic + elastic) is at least 99%
-/// of the initial kinetic energy and at most 101% of it (contact neither loses nor creates more
-/// than 1%), and the contact springs hold nothing.
+/// friction dissipates energy physically). After they have separated, the mechanical energy
+/// (kinetic + elastic) is within 1% of the initial kinetic energy for the half-edge law and
+/// within 0.5% for the potential (the drift bound), and the contact springs hold nothing.
+/// Measured: 0.99829 (half-edge) and 0.99841 (potential): the loss is the leapfrog's over the
+/// impact, not the contact law's.
 #[test]
 fn elastic_impact_returns_kinetic_energy() {
-    let a = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 3, 3);
-    let b = mesh::structured_quads(vec2(1.001, 0.0), 1.0, 1.0, 3, 3);
-    let m = join(a, b);
-    let mut sys = System::new(
-        &m,
-        Elastic::default(),
-        BondParams::default(),
-        IntegratorParams::default(),
-    );
-    let frictionless = ContactParams {
-        friction_deg: 0.0,
-        cohesion: 0.0,
-        ..ContactParams::default()
-    };
-    sys.enable_contact(frictionless, None);
-    for i in 0..sys.elements().len() {
-        let v = if sys.elements().ref_centroid[i].x < 1.0 {
-            1.0
-        } else {
-            -1.0
+    for method in METHODS {
+        let a = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 3, 3);
+        let b = mesh::structured_quads(vec2(1.001, 0.0), 1.0, 1.0, 3, 3);
+        let m = join(a, b);
+        let mut sys = System::new(
+            &m,
+            Elastic::default(),
+            BondParams::default(),
+            IntegratorParams::default(),
+        );
+        let frictionless = ContactParams {
+            friction_deg: 0.0,
+            cohesion: 0.0,
+            method,
+            ..ContactParams::default()
         };
-        sys.elements_mut().v[i] = vec2(v, 0.0);
-    }
-    let ke0: Real = (0..sys.elements().len())
-        .map(|i| sys.elements().kinetic_energy(i))
-        .sum();
-    let mut touched = false;
-    let mut steps_apart = 0;
-    while steps_apart < 2000 {
-        sys.step().unwrap();
-        let (ee, _) = sys.contacts().unwrap().active_points();
-        touched |= ee > 0;
-        if touched && ee == 0 {
-            steps_apart += 1;
+        sys.enable_contact(frictionless, None);
+        for i in 0..sys.elements().len() {
+            let v = if sys.elements().ref_centroid[i].x < 1.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            sys.elements_mut().v[i] = vec2(v, 0.0);
         }
-        assert!(sys.steps() < 200_000, "blocks never separated");
+        let ke0: Real = (0..sys.elements().len())
+            .map(|i| sys.elements().kinetic_energy(i))
+            .sum();
+        let mut touched = false;
+        let mut steps_apart = 0;
+        while steps_apart < 2000 {
+            sys.step().unwrap();
+            let (ee, _) = sys.contacts().unwrap().active_points();
+            touched |= ee > 0;
+            if touched && ee == 0 {
+                steps_apart += 1;
+            }
+            assert!(sys.steps() < 200_000, "blocks never separated");
+        }
+        let e = sys.energies();
+        let ratio = e.mechanical() / ke0;
+        eprintln!(
+            "impact {method:?}: energy after/before = {ratio:.5}, contact store {:.2e}, friction {:.2e} J/m",
+            e.contact, e.friction
+        );
+        let tolerance = match method {
+            ContactMethod::HalfEdge => 0.01,
+            ContactMethod::Potential => 0.005,
+        };
+        assert!(touched);
+        assert!(
+            (ratio - 1.0).abs() <= tolerance,
+            "{method:?}: energy ratio {ratio}"
+        );
+        // Only the corner overlaps of diagonal neighbours inside a block (not bonded to each
+        // other, both on the surface) may hold anything: 1e-11 of the kinetic energy.
+        assert!(
+            e.contact.abs() < 1e-9 * ke0,
+            "{method:?}: contact holds {}",
+            e.contact
+        );
+        // The blocks move apart.
+        let vl = sys.elements().v[0].x;
+        assert!(vl < 0.0, "{method:?}: left block still moving right: {vl}");
     }
-    let e = sys.energies();
-    let ratio = e.mechanical() / ke0;
-    eprintln!(
-        "impact: energy after/before = {ratio:.5}, contact store {:.2e}, friction {:.2e} J/m",
-        e.contact, e.friction
-    );
-    assert!(touched);
-    assert!((0.99..=1.01).contains(&ratio), "energy ratio {ratio}");
-    assert!(e.contact.abs() < 1e-12 * ke0);
-    // The blocks move apart.
-    let vl = sys.elements().v[0].x;
-    assert!(vl < 0.0, "left block still moving right: {vl}");
+}
+
+/// Faces and corners dragged across a vertex: a 0.35 m ice block slides at 0.14 m/s,
+/// frictionless and undamped, under 20 g, across the top faces of two fixed unit blocks that meet
+/// at x = 1. The shared corner of the base blocks crosses the block's bottom face, the contact
+/// moves from one base block to the other, and the block's own corner crosses the vertex. Claim:
+/// the balance `KE + PE + contact − W` stays within 0.5% of the initial kinetic energy at every
+/// step over more than 1e5 steps, for the potential. The half-edge law is measured alongside
+/// without a bound (it is the defect the potential removes). Measured: potential 9e-5, crossed;
+/// half-edge 1.36, and the block turned back at the vertex.
+#[test]
+fn corner_crosses_a_vertex_without_creating_energy() {
+    for method in METHODS {
+        let base = join(
+            mesh::structured_quads(vec2(0.0, -1.0), 1.0, 1.0, 1, 1),
+            mesh::structured_quads(vec2(1.0, -1.0), 1.0, 1.0, 1, 1),
+        );
+        let block = mesh::structured_quads(vec2(0.5, 0.0), 0.35, 0.35, 1, 1);
+        let mut sys = System::new(
+            &join(base, block),
+            Elastic::default(),
+            BondParams::default(),
+            IntegratorParams::default(),
+        );
+        sys.elements_mut().fixity[0] = FIX_X | FIX_Y;
+        sys.elements_mut().fixity[1] = FIX_X | FIX_Y;
+        sys.enable_contact(
+            ContactParams {
+                friction_deg: 0.0,
+                cohesion: 0.0,
+                separation_friction_deg: 0.0,
+                separation_cohesion: 0.0,
+                method,
+                ..ContactParams::default()
+            },
+            None,
+        );
+        sys.gravity = vec2(0.0, -20.0 * 9.81);
+        sys.elements_mut().v[2] = vec2(0.14, 0.0);
+        let ke0 = sys.elements().kinetic_energy(2);
+        let mut worst: Real = 0.0;
+        let mut balance0 = None;
+        let mut outcome = "crossed";
+        while sys.elements().c[2].x < 1.45 {
+            if let Err(h) = sys.step() {
+                outcome = if matches!(h, solver::Halt::EnergyGrowth { .. }) {
+                    "energy growth"
+                } else {
+                    "halted"
+                };
+                break;
+            }
+            let e = sys.energies();
+            let b = e.mechanical() + e.contact - e.external_work;
+            let b0 = *balance0.get_or_insert(b);
+            worst = worst.max((b - b0).abs() / ke0);
+            if sys.elements().c[2].x < 0.5 || sys.steps() > 300_000 {
+                outcome = "turned back";
+                break;
+            }
+        }
+        eprintln!(
+            "drag across a vertex, {method:?}: {outcome} at x = {:.3} after {} steps, worst balance drift {worst:.3e} of the kinetic energy",
+            sys.elements().c[2].x,
+            sys.steps()
+        );
+        if method == ContactMethod::Potential {
+            assert_eq!(outcome, "crossed");
+            assert!(sys.steps() > 100_000, "{} steps", sys.steps());
+            assert!(worst < 0.005, "{method:?}: drift {worst}");
+        }
+    }
 }
 
 /// No force at a positive gap: two elements 1 µm apart (gap > 0) exert no contact force on each
-/// other (exactly zero), while at 1 µm overlap they repel.
+/// other (exactly zero), while at 1 µm overlap they repel, with either normal formulation.
 #[test]
 fn no_force_at_positive_gap() {
-    for (gap, expect_force) in [(1e-6, false), (-1e-6, true)] {
+    for (method, (gap, expect_force)) in METHODS
+        .into_iter()
+        .flat_map(|m| [(m, (1e-6, false)), (m, (-1e-6, true))])
+    {
         let a = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);
         let b = mesh::structured_quads(vec2(1.0 + gap, 0.0), 1.0, 1.0, 1, 1);
         let mut sys = System::new(
@@ -92,7 +188,13 @@ fn no_force_at_positive_gap() {
             BondParams::default(),
             IntegratorParams::default(),
         );
-        sys.enable_contact(ContactParams::default(), None);
+        sys.enable_contact(
+            ContactParams {
+                method,
+                ..ContactParams::default()
+            },
+            None,
+        );
         sys.compute_forces();
         let f = sys.elements().force[0];
         if expect_force {
@@ -108,10 +210,19 @@ fn no_force_at_positive_gap() {
 /// speed passes 1 mm/s) when tan θ = tan φ within 2%, and it moves less than 1 mm (elastic
 /// deflection is about 10 µm) while tan θ < 0.98 tan φ.
 ///
+/// Both normal formulations; measured: half-edge 0.5849, potential 0.5874 against 0.5774 (the
+/// onset lags the quasi-static ramp a little).
+///
 /// Regression: with one contact point at the centre of each half-edge the block's support polygon
 /// was [L/4, 3L/4], and it tipped over at tan θ = 0.5, which looked like early sliding.
 #[test]
 fn block_on_slope_slides_at_friction_angle() {
+    for method in METHODS {
+        block_on_slope(method);
+    }
+}
+
+fn block_on_slope(method: ContactMethod) {
     let base = mesh::structured_quads(vec2(-5.0, -1.0), 10.0, 1.0, 1, 1);
     let block = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);
     let mut sys = System::new(
@@ -131,6 +242,7 @@ fn block_on_slope_slides_at_friction_angle() {
             cohesion: 0.0,
             separation_friction_deg: phi,
             separation_cohesion: 0.0,
+            method,
             ..ContactParams::default()
         },
         None,
@@ -164,7 +276,7 @@ fn block_on_slope_slides_at_friction_angle() {
     }
     let onset = onset.expect("block never slid");
     eprintln!(
-        "slope: slides at tan θ = {:.4}, tan φ = {mu:.4}",
+        "slope {method:?}: slides at tan θ = {:.4}, tan φ = {mu:.4}",
         onset.tan()
     );
     assert!(

@@ -34,6 +34,22 @@ pub struct ContactParams {
     pub separation_cohesion: Real,
     /// Verlet skin as a fraction of the smallest element size, − (default: 0.5).
     pub skin: Real,
+    /// How the normal force is found (default: half-edge).
+    pub method: ContactMethod,
+}
+
+/// The normal contact formulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactMethod {
+    /// Half-edges pressing on faces, each point a penalty spring `K_n d / h` ([`super::detect`]).
+    /// Not conservative: a point's depth jumps when it changes face.
+    #[default]
+    HalfEdge,
+    /// The gradient of an energy over the overlap of two polygons ([`super::potential`]),
+    /// `p = K_n / 4` (the half-edge traction for squares), with the tangential spring at the
+    /// overlap's centroid; conservative by construction.
+    Potential,
 }
 
 impl Default for ContactParams {
@@ -46,6 +62,7 @@ impl Default for ContactParams {
             separation_friction_deg: 0.0,
             separation_cohesion: 0.0,
             skin: 0.5,
+            method: ContactMethod::HalfEdge,
         }
     }
 }

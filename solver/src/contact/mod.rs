@@ -22,17 +22,19 @@ pub mod broad;
 pub mod detect;
 pub mod history;
 pub mod law;
+pub mod potential;
 
-pub use law::{ContactParams, PairState};
+pub use law::{ContactMethod, ContactParams, PairState};
 
 use crate::bond::{BondState, Bonds};
 use crate::element::Elements;
 use crate::indenter::Indenter;
-use crate::math::{Real, Vec2, outer, perp};
+use crate::math::{Mat2, Real, Vec2, ddot, outer, perp};
 use broad::BroadPhase;
 use detect::{Body, Candidate, INDENTER, Shapes, bounds, faces_of, half_edge_contacts};
 use history::ContactHistory;
 use law::point_force;
+use potential::{Clipper, Pyramid};
 
 /// One applied contact force, kept for the energy ledger.
 #[derive(Clone, Copy, Debug)]
@@ -55,12 +57,23 @@ pub struct IndenterContact {
     pub points: Vec<(Real, Real, Real)>,
 }
 
+/// One applied generalised contact force (force on the centroid, and conjugate to F), kept for
+/// the energy ledger.
+#[derive(Clone, Copy, Debug)]
+struct AppliedGeneral {
+    element: u32,
+    force: Vec2,
+    gforce: Mat2,
+}
+
 /// Reusable buffers of one evaluation (no allocation per step once warm).
 #[derive(Clone, Debug, Default)]
 struct Scratch {
     found: Vec<Candidate>,
     touching: Vec<(u32, u32)>,
     applied: Vec<Applied>,
+    general: Vec<AppliedGeneral>,
+    clipper: Clipper,
 }
 
 /// Contact state: broad phase, history, free faces and this step's results.
@@ -204,8 +217,15 @@ impl Contacts {
         }
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.applied.clear();
+        scratch.general.clear();
         if !self.broad.pairs.is_empty() || !self.broad.near_indenter.is_empty() {
             self.shapes.build(el, &self.free);
+        }
+        if self.params.method == ContactMethod::Potential {
+            let energy = self.potential_forces(el, indenter, dt, &mut scratch);
+            self.scratch = scratch;
+            self.stored_energy = energy;
+            return energy;
         }
         // Detect: every half-edge of either element of a candidate pair against the other.
         scratch.found.clear();
@@ -238,6 +258,108 @@ impl Contacts {
         self.scratch = scratch;
         self.active_points = (points_ee, points_ind);
         self.stored_energy = energy;
+        energy
+    }
+
+    /// The potential contact forces ([`potential`]) of every candidate pair and of the indenter;
+    /// returns the stored energy, J/m.
+    fn potential_forces(
+        &mut self,
+        el: &mut Elements,
+        indenter: Option<&Indenter>,
+        dt: Real,
+        scratch: &mut Scratch,
+    ) -> Real {
+        let p = 0.25 * self.params.normal_stiffness;
+        let mut energy = 0.0;
+        scratch.touching.clear();
+        for &(i, j) in &self.broad.pairs {
+            let (ai, bi) = (i as usize, j as usize);
+            let a = Pyramid {
+                points: self.shapes.polygon(ai),
+                centroid: el.c[ai],
+            };
+            let b = Pyramid {
+                points: self.shapes.polygon(bi),
+                centroid: el.c[bi],
+            };
+            let Some(r) = scratch.clipper.pair(&a, &b, false) else {
+                continue;
+            };
+            let pair = (i, j);
+            scratch.touching.push(pair);
+            let inv_ta = inverse_transpose(&el.f[ai]);
+            let inv_tb = inverse_transpose(&el.f[bi]);
+            let mut f_a = -r.force_b * p;
+            let mut g_a = r.moment_a * inv_ta * p;
+            let mut g_b = r.moment_b * inv_tb * p;
+            energy += p * r.energy;
+            // Tangential spring at the overlap's centroid, across the normal force's direction.
+            let fn_ = f_a.norm();
+            let (cohesion, mu) = self.params.strength(self.history.pair(&pair));
+            let h = 0.5 * (el.size[ai] + el.size[bi]);
+            let ks = self.params.shear_stiffness / h * r.length;
+            if fn_ > 0.0 && ks > 0.0 {
+                let t = perp(&(f_a / fn_));
+                let arm_a =
+                    el.f[ai].try_inverse().unwrap_or_else(Mat2::identity) * (r.centroid - el.c[ai]);
+                let arm_b =
+                    el.f[bi].try_inverse().unwrap_or_else(Mat2::identity) * (r.centroid - el.c[bi]);
+                let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
+                let key = (i, POTENTIAL_POINT, j);
+                let trial = self.history.shear(&key) - ks * rel.dot(&t) * dt;
+                let limit = cohesion * r.length + mu * fn_;
+                let fs = trial.clamp(-limit, limit);
+                self.history.record_shear(key, fs);
+                let ft = t * fs;
+                f_a += ft;
+                g_a += outer(&ft, &arm_a);
+                g_b -= outer(&ft, &arm_b);
+                energy += 0.5 * fs * fs / ks;
+            }
+            apply_general(el, &mut scratch.general, i, f_a, g_a);
+            apply_general(el, &mut scratch.general, j, -f_a, g_b);
+        }
+        let points_ee = scratch.touching.len();
+        scratch.touching.sort_unstable();
+        scratch.touching.dedup();
+        self.history.end_step(&scratch.touching);
+        self.indenter.force = Vec2::zeros();
+        self.indenter.contact_length = 0.0;
+        self.indenter.points.clear();
+        let mut points_ind = 0;
+        if let Some(ind) = indenter {
+            let outline = ind.corners();
+            let rigid = Pyramid {
+                points: &outline,
+                centroid: Vec2::zeros(),
+            };
+            let p_ind = 0.5 * ind.stiffness;
+            let mut total = Vec2::zeros();
+            for &e in &self.broad.near_indenter {
+                let i = e as usize;
+                let a = Pyramid {
+                    points: self.shapes.polygon(i),
+                    centroid: el.c[i],
+                };
+                let Some(r) = scratch.clipper.pair(&a, &rigid, true) else {
+                    continue;
+                };
+                points_ind += 1;
+                energy += p_ind * r.energy;
+                let f_a = -r.force_b * p_ind;
+                let g_a = r.moment_a * inverse_transpose(&el.f[i]) * p_ind;
+                apply_general(el, &mut scratch.general, e, f_a, g_a);
+                total -= f_a;
+                if f_a.y < 0.0 {
+                    let reach = (r.centroid.x + 0.5 * r.length).min(ind.half_width);
+                    self.indenter.contact_length = self.indenter.contact_length.max(reach);
+                    self.indenter.points.push((r.centroid.x, -f_a.y, r.length));
+                }
+            }
+            self.indenter.force = total;
+        }
+        self.active_points = (points_ee, points_ind);
         energy
     }
 
@@ -355,17 +477,55 @@ impl Contacts {
 
     /// Power of the contact forces of the last evaluation at the elements' current velocities, W/m.
     pub fn power_on_elements(&self, el: &Elements) -> Real {
-        self.scratch
+        let points: Real = self
+            .scratch
             .applied
             .iter()
             .map(|a| a.force.dot(&el.velocity_at_arm(a.element as usize, &a.arm)))
-            .sum()
+            .sum();
+        let general: Real = self
+            .scratch
+            .general
+            .iter()
+            .map(|a| {
+                let i = a.element as usize;
+                a.force.dot(&el.v[i]) + ddot(&a.gforce, &el.fdot[i])
+            })
+            .sum();
+        points + general
     }
 
     /// State of the pair `(i, j)` if it has ever touched.
     pub fn pair_state(&self, i: u32, j: u32) -> Option<PairState> {
         self.history.pair_state(&(i.min(j), i.max(j)))
     }
+}
+
+/// The tangential-spring key of a potential contact pair (one spring per pair, at the overlap's
+/// centroid), in the point slot of [`history::PointKey`].
+const POTENTIAL_POINT: u32 = u32::MAX;
+
+/// `F⁻ᵀ` (identity for a singular F; the step reports such an element as degenerate).
+fn inverse_transpose(f: &Mat2) -> Mat2 {
+    f.try_inverse().unwrap_or_else(Mat2::identity).transpose()
+}
+
+/// Adds a generalised force to element `element` and keeps it for the ledger.
+fn apply_general(
+    el: &mut Elements,
+    general: &mut Vec<AppliedGeneral>,
+    element: u32,
+    force: Vec2,
+    gforce: Mat2,
+) {
+    let i = element as usize;
+    el.force[i] += force;
+    el.gforce[i] += gforce;
+    general.push(AppliedGeneral {
+        element,
+        force,
+        gforce,
+    });
 }
 
 /// Adds `force` at lever arm `arm` to element `element` and keeps it for the ledger.
