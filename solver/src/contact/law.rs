@@ -47,8 +47,8 @@ pub enum ContactMethod {
     #[default]
     HalfEdge,
     /// The gradient of an energy over the overlap of two polygons ([`super::potential`]),
-    /// `p = K_n / 4` (the half-edge traction for squares), with the tangential spring at the
-    /// overlap's centroid; conservative by construction.
+    /// `p = K_n / 4` (the half-edge traction for squares), with two tangential springs at the
+    /// ends of the contact; the normal force is conservative by construction.
     Potential,
 }
 

@@ -294,28 +294,38 @@ impl Contacts {
             let mut g_a = r.moment_a * inv_ta * p;
             let mut g_b = r.moment_b * inv_tb * p;
             energy += p * r.energy;
-            // Tangential spring at the overlap's centroid, across the normal force's direction.
+            // Tangential springs at the two ends of the contact (the overlap's diameter), each
+            // with half its length, across the normal force's direction: two points, so that the
+            // friction also resists a relative rotation of the faces, as the half-edge law's
+            // trapezoidal points do.
             let fn_ = f_a.norm();
             let (cohesion, mu) = self.params.strength(self.history.pair(&pair));
             let h = 0.5 * (el.size[ai] + el.size[bi]);
-            let ks = self.params.shear_stiffness / h * r.length;
+            let ks = self.params.shear_stiffness / h * (0.5 * r.length);
             if fn_ > 0.0 && ks > 0.0 {
                 let t = perp(&(f_a / fn_));
-                let arm_a =
-                    el.f[ai].try_inverse().unwrap_or_else(Mat2::identity) * (r.centroid - el.c[ai]);
-                let arm_b =
-                    el.f[bi].try_inverse().unwrap_or_else(Mat2::identity) * (r.centroid - el.c[bi]);
-                let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
-                let key = (i, POTENTIAL_POINT, j);
-                let trial = self.history.shear(&key) - ks * rel.dot(&t) * dt;
-                let limit = cohesion * r.length + mu * fn_;
-                let fs = trial.clamp(-limit, limit);
-                self.history.record_shear(key, fs);
-                let ft = t * fs;
-                f_a += ft;
-                g_a += outer(&ft, &arm_a);
-                g_b -= outer(&ft, &arm_b);
-                energy += 0.5 * fs * fs / ks;
+                let limit = 0.5 * (cohesion * r.length + mu * fn_);
+                let inv_a = el.f[ai].try_inverse().unwrap_or_else(Mat2::identity);
+                let inv_b = el.f[bi].try_inverse().unwrap_or_else(Mat2::identity);
+                // The ends ordered along the tangent, so each spring keeps its end.
+                let mut ends = r.ends;
+                if ends[0].dot(&t) > ends[1].dot(&t) {
+                    ends.swap(0, 1);
+                }
+                for (k, q) in ends.into_iter().enumerate() {
+                    let arm_a = inv_a * (q - el.c[ai]);
+                    let arm_b = inv_b * (q - el.c[bi]);
+                    let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
+                    let key = (i, POTENTIAL_POINT - k as u32, j);
+                    let trial = self.history.shear(&key) - ks * rel.dot(&t) * dt;
+                    let fs = trial.clamp(-limit, limit);
+                    self.history.record_shear(key, fs);
+                    let ft = t * fs;
+                    f_a += ft;
+                    g_a += outer(&ft, &arm_a);
+                    g_b -= outer(&ft, &arm_b);
+                    energy += 0.5 * fs * fs / ks;
+                }
             }
             apply_general(el, &mut scratch.general, i, f_a, g_a);
             apply_general(el, &mut scratch.general, j, -f_a, g_b);
@@ -501,8 +511,8 @@ impl Contacts {
     }
 }
 
-/// The tangential-spring key of a potential contact pair (one spring per pair, at the overlap's
-/// centroid), in the point slot of [`history::PointKey`].
+/// The tangential-spring keys of a potential contact pair (two springs per pair, at the ends of
+/// the contact: this and the one below), in the point slot of [`history::PointKey`].
 const POTENTIAL_POINT: u32 = u32::MAX;
 
 /// `F⁻ᵀ` (identity for a singular F; the step reports such an element as degenerate).

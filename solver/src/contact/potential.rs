@@ -148,6 +148,8 @@ pub struct PairIntegrals {
     pub centroid: Vec2,
     /// Overlap diameter (its longest vertex-to-vertex distance): the contact length, m.
     pub length: Real,
+    /// The two vertices of the overlap that span its diameter: the ends of the contact.
+    pub ends: [Vec2; 2],
 }
 
 impl Clipper {
@@ -172,10 +174,12 @@ impl Clipper {
         if area <= 0.0 {
             return None;
         }
+        let (length, ends) = diameter(&self.overlap);
         let mut out = PairIntegrals {
             area,
             centroid,
-            length: diameter(&self.overlap),
+            length,
+            ends,
             ..PairIntegrals::default()
         };
         let (ca, cb) = (a.centroid, b.centroid);
@@ -220,14 +224,18 @@ impl Clipper {
 }
 
 /// Longest vertex-to-vertex distance of a small polygon, m.
-fn diameter(p: &[Vec2]) -> Real {
-    let mut d2: Real = 0.0;
+/// Longest vertex-to-vertex distance of a small polygon (m), and the two vertices.
+fn diameter(p: &[Vec2]) -> (Real, [Vec2; 2]) {
+    let mut best = (0.0, [p[0], p[0]]);
     for i in 0..p.len() {
         for j in i + 1..p.len() {
-            d2 = d2.max((p[i] - p[j]).norm_squared());
+            let d2 = (p[i] - p[j]).norm_squared();
+            if d2 > best.0 {
+                best = (d2, [p[i], p[j]]);
+            }
         }
     }
-    d2.sqrt()
+    (best.0.sqrt(), best.1)
 }
 
 #[cfg(test)]
