@@ -24,79 +24,108 @@ fn join(a: Mesh, b: Mesh) -> Mesh {
 /// Both normal formulations.
 const METHODS: [ContactMethod; 2] = [ContactMethod::HalfEdge, ContactMethod::Potential];
 
-/// Undamped, frictionless elastic impact: two bonded 3 × 3 blocks of ice (1 m), 1 mm apart,
-/// approach each other at ±1 m/s (frictionless, because Poisson expansion of the faces against
-/// friction dissipates energy physically). After they have separated, the mechanical energy
-/// (kinetic + elastic) is within 1% of the initial kinetic energy for the half-edge law and
-/// within 0.5% for the potential (the drift bound), and the contact springs hold nothing.
+/// The undamped, frictionless impact of two bonded 3 × 3 blocks of ice (1 m), 1 mm apart, at
+/// ±1 m/s, with normal penalty `kn`: returns (mechanical energy after separation over the
+/// kinetic energy before, contact energy left over it, the step over the step without contact).
+fn impact(method: ContactMethod, kn: Real) -> (Real, Real, Real) {
+    let a = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 3, 3);
+    let b = mesh::structured_quads(vec2(1.001, 0.0), 1.0, 1.0, 3, 3);
+    let m = join(a, b);
+    let mut sys = System::new(
+        &m,
+        Elastic::default(),
+        BondParams::default(),
+        IntegratorParams::default(),
+    );
+    let frictionless = ContactParams {
+        friction_deg: 0.0,
+        cohesion: 0.0,
+        normal_stiffness: kn,
+        method,
+        ..ContactParams::default()
+    };
+    let bonded = sys.time_step();
+    sys.enable_contact(frictionless, None);
+    for i in 0..sys.elements().len() {
+        let v = if sys.elements().ref_centroid[i].x < 1.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        sys.elements_mut().v[i] = vec2(v, 0.0);
+    }
+    let ke0: Real = (0..sys.elements().len())
+        .map(|i| sys.elements().kinetic_energy(i))
+        .sum();
+    let mut touched = false;
+    let mut steps_apart = 0;
+    while steps_apart < 2000 {
+        sys.step().unwrap();
+        let (ee, _) = sys.contacts().unwrap().active_points();
+        touched |= ee > 0;
+        if touched && ee == 0 {
+            steps_apart += 1;
+        }
+        assert!(sys.steps() < 2_000_000, "blocks never separated");
+    }
+    assert!(touched);
+    // The blocks move apart.
+    let vl = sys.elements().v[0].x;
+    assert!(vl < 0.0, "{method:?}: left block still moving right: {vl}");
+    let e = sys.energies();
+    (
+        e.mechanical() / ke0,
+        e.contact / ke0,
+        sys.time_step() / bonded,
+    )
+}
+
+/// Undamped, frictionless elastic impact ([`impact`]; frictionless, because Poisson expansion
+/// of the faces against friction dissipates energy physically) at the paper's K_n = 1e10 Pa.
+/// After the blocks have separated, the mechanical energy (kinetic + elastic) is within 1% of
+/// the initial kinetic energy for the half-edge law and within 0.5% for the potential (the
+/// issue's drift bound), and the contact holds nothing (the potential: only the corner overlaps
+/// of diagonal neighbours inside a block, which are not bonded to each other, under 1e-9).
 /// Measured: 0.99829 (half-edge) and 0.99841 (potential): the loss is the leapfrog's over the
 /// impact, not the contact law's.
 #[test]
 fn elastic_impact_returns_kinetic_energy() {
     for method in METHODS {
-        let a = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 3, 3);
-        let b = mesh::structured_quads(vec2(1.001, 0.0), 1.0, 1.0, 3, 3);
-        let m = join(a, b);
-        let mut sys = System::new(
-            &m,
-            Elastic::default(),
-            BondParams::default(),
-            IntegratorParams::default(),
-        );
-        let frictionless = ContactParams {
-            friction_deg: 0.0,
-            cohesion: 0.0,
-            method,
-            ..ContactParams::default()
-        };
-        sys.enable_contact(frictionless, None);
-        for i in 0..sys.elements().len() {
-            let v = if sys.elements().ref_centroid[i].x < 1.0 {
-                1.0
-            } else {
-                -1.0
-            };
-            sys.elements_mut().v[i] = vec2(v, 0.0);
-        }
-        let ke0: Real = (0..sys.elements().len())
-            .map(|i| sys.elements().kinetic_energy(i))
-            .sum();
-        let mut touched = false;
-        let mut steps_apart = 0;
-        while steps_apart < 2000 {
-            sys.step().unwrap();
-            let (ee, _) = sys.contacts().unwrap().active_points();
-            touched |= ee > 0;
-            if touched && ee == 0 {
-                steps_apart += 1;
-            }
-            assert!(sys.steps() < 200_000, "blocks never separated");
-        }
-        let e = sys.energies();
-        let ratio = e.mechanical() / ke0;
-        eprintln!(
-            "impact {method:?}: energy after/before = {ratio:.5}, contact store {:.2e}, friction {:.2e} J/m",
-            e.contact, e.friction
-        );
+        let (ratio, left, _) = impact(method, 1e10);
+        eprintln!("impact {method:?}: energy after/before = {ratio:.5}, contact left {left:.1e}");
         let tolerance = match method {
             ContactMethod::HalfEdge => 0.01,
             ContactMethod::Potential => 0.005,
         };
-        assert!(touched);
         assert!(
             (ratio - 1.0).abs() <= tolerance,
             "{method:?}: energy ratio {ratio}"
         );
-        // Only the corner overlaps of diagonal neighbours inside a block (not bonded to each
-        // other, both on the surface) may hold anything: 1e-11 of the kinetic energy.
-        assert!(
-            e.contact.abs() < 1e-9 * ke0,
-            "{method:?}: contact holds {}",
-            e.contact
+        assert!(left.abs() < 1e-9, "{method:?}: contact holds {left}");
+    }
+}
+
+/// The stable step sees the contact penalty ([`System::contact_frequency`]): at the paper's
+/// K_n = 1e10 Pa, far below the bond penalty (1.75e11 Pa), the step is the bonded assembly's,
+/// exactly as without contact; at K_n = 1e13 Pa it is shorter, and the impact of
+/// [`impact`] then conserves energy within 0.5% with either law (before the bound, a penalty of
+/// 1e12 Pa or more diverged even at safety 0.5 in `stability-contact`). Measured at 1e13 Pa:
+/// the step falls to 0.065 of the bonded one, energy ratios 0.99864 (half-edge) and 0.99889
+/// (potential).
+#[test]
+fn stable_step_includes_the_contact_penalty() {
+    for method in METHODS {
+        let (_, _, paper) = impact(method, 1e10);
+        assert_eq!(paper, 1.0, "{method:?}: the paper's K_n changed the step");
+        let (ratio, _, stiff) = impact(method, 1e13);
+        eprintln!(
+            "stiff impact {method:?}: step {stiff:.3} of the bonded one, energy after/before = {ratio:.5}"
         );
-        // The blocks move apart.
-        let vl = sys.elements().v[0].x;
-        assert!(vl < 0.0, "{method:?}: left block still moving right: {vl}");
+        assert!(stiff < 0.5);
+        assert!(
+            (ratio - 1.0).abs() <= 0.005,
+            "{method:?}: energy ratio {ratio}"
+        );
     }
 }
 
@@ -106,8 +135,9 @@ fn elastic_impact_returns_kinetic_energy() {
 /// moves from one base block to the other, and the block's own corner crosses the vertex. Claim:
 /// the balance `KE + PE + contact − W` stays within 0.5% of the initial kinetic energy at every
 /// step over more than 1e5 steps, for the potential. The half-edge law is measured alongside
-/// without a bound (it is the defect the potential removes). Measured: potential 9e-5, crossed;
-/// half-edge 1.36, and the block turned back at the vertex.
+/// without a bound (it is the defect the potential removes). The blocks are single elements, so
+/// the contact bounds the step (about 2.4e5 steps). Measured: potential 5e-6, crossed; half-edge
+/// 1.49, and the block turned back at the vertex.
 #[test]
 fn corner_crosses_a_vertex_without_creating_energy() {
     for method in METHODS {
@@ -210,7 +240,7 @@ fn no_force_at_positive_gap() {
 /// speed passes 1 mm/s) when tan θ = tan φ within 2%, and it moves less than 1 mm (elastic
 /// deflection is about 10 µm) while tan θ < 0.98 tan φ.
 ///
-/// Both normal formulations; measured: half-edge 0.5849, potential 0.5874 against 0.5774 (the
+/// Both normal formulations; measured: half-edge 0.5857, potential 0.5874 against 0.5774 (the
 /// onset lags the quasi-static ramp a little).
 ///
 /// Regression: with one contact point at the centre of each half-edge the block's support polygon

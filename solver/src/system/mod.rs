@@ -128,6 +128,8 @@ impl System {
     pub fn enable_contact(&mut self, params: ContactParams, indenter: Option<Indenter>) {
         self.contacts = Some(Contacts::new(params, &self.elements, &self.bonds));
         self.indenter = indenter;
+        // The contact stiffness bounds the step too (System::contact_frequency).
+        self.dt = None;
     }
 
     /// Makes the elements elastic–viscoplastic with `plastic` (none: linear elastic).

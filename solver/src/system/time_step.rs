@@ -4,6 +4,7 @@
 
 use super::System;
 use super::forces::Pass;
+use crate::contact::ContactMethod;
 use crate::element::mask_fixed;
 use crate::integrator::damping_step_factor;
 use crate::math::{Mat2, Real, Vec2, ddot};
@@ -41,7 +42,9 @@ impl System {
         dt
     }
 
-    /// The critical step of undamped leapfrog, `2/ω_max`, s.
+    /// The critical step of undamped leapfrog, `2/ω_max`, s: `ω_max` is the larger of the
+    /// bonded assembly's ([`System::estimate_max_frequency`]) and the contact bound
+    /// ([`System::contact_frequency`]).
     pub fn critical_time_step(&mut self) -> Real {
         let w = match self.omega_max {
             Some(w) => w,
@@ -51,7 +54,57 @@ impl System {
                 w
             }
         };
+        let w = w.max(self.contact_frequency());
         if w > 0.0 { 2.0 / w } else { Real::INFINITY }
+    }
+
+    /// An upper bound of the highest frequency the contact springs alone can give any element,
+    /// rad/s (0 without contact): every face of element i carries a normal spring of traction
+    /// stiffness κ (Pa/m) against an equal element, so by Cauchy–Schwarz
+    /// `ω_i² ≤ 2 κ P_i (1/m_i + r_i²/j_i)`, with P the perimeter, r the largest vertex arm and j
+    /// the smaller eigenvalue of the element's second moment of mass. κ is the contact law's:
+    /// `K_n/h` (half-edge) or `(K_n/4)·2/h_min` (potential, `h_min` the smallest centroid–edge
+    /// distance); against the rigid indenter, `K/h` or `(K/2)/h_min` without the 2.
+    ///
+    /// The step takes the larger of this and the bonded assembly's frequency, not their sum: a
+    /// contact replaces the bond of a face it touches, and while the contact is much softer than
+    /// the bonds (the paper's K_n = 1e10 Pa against the default bond penalty of 1.75e11 Pa) the
+    /// bound stays below the bonded one and the step is the bonded one.
+    pub fn contact_frequency(&self) -> Real {
+        let Some(contacts) = self.contacts.as_ref() else {
+            return 0.0;
+        };
+        let params = &contacts.params;
+        let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
+        let el = &self.elements;
+        let mut w2: Real = 0.0;
+        for i in 0..el.len() {
+            let (poly, xc) = (el.ref_polygon(i), el.ref_centroid[i]);
+            let n = poly.len();
+            let (mut perimeter, mut arm, mut h_min) = (0.0, 0.0 as Real, Real::INFINITY);
+            for k in 0..n {
+                let (a, b) = (poly[k], poly[(k + 1) % n]);
+                let e = b - a;
+                let len = e.norm();
+                perimeter += len;
+                arm = arm.max((a - xc).norm());
+                h_min = h_min.min(((a - xc).x * e.y - (a - xc).y * e.x).abs() / len);
+            }
+            let j = &el.inertia[i];
+            let j_min = 0.5 * (j.m11 + j.m22)
+                - (0.25 * (j.m11 - j.m22).powi(2) + 0.25 * (j.m12 + j.m21).powi(2)).sqrt();
+            if el.mass[i] <= 0.0 || j_min <= 0.0 {
+                continue;
+            }
+            let kappa = match params.method {
+                ContactMethod::HalfEdge => {
+                    (2.0 * params.normal_stiffness).max(indenter) / el.size[i]
+                }
+                ContactMethod::Potential => (params.normal_stiffness).max(0.5 * indenter) / h_min,
+            };
+            w2 = w2.max(kappa * perimeter * (1.0 / el.mass[i] + arm * arm / j_min));
+        }
+        w2.sqrt()
     }
 
     /// Called for each element a split creates or changes: if it is smaller (by `A / longest
