@@ -9,11 +9,17 @@
 //!   penetration, when a plastic zone has formed under the punch and the return mapping runs.
 //! * `plastic_punch_mixed`: the same punch on the continuum that can flow (mixed crossed
 //!   triangles, jitter 0.2, logarithmic strain), at densities 4 and 8.
+//! * `fragmenting`: the paper's scene (B = 1 m, density 10) with every bond between elements
+//!   within 2 m of the indenter's corner broken before the start (2,482 bonds), so the fine zone
+//!   is a pack of loose elements in contact that the indenter presses (about 2,450 touching pairs,
+//!   18,300 half-edge points), timed after 2,000 steps; with the half-edge and the potential
+//!   contact.
 //!
 //! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
 
 use divan::counter::ItemsCount;
+use solver::contact::ContactMethod;
 use solver::material::Mode;
 use solver::math::{Mat2, Vec2, mat2};
 use solver::observer::Silent;
@@ -132,4 +138,48 @@ fn plastic_punch(bencher: divan::Bencher, density: f64) {
 #[divan::bench(args = [4.0, 8.0], sample_count = 10)]
 fn plastic_punch_mixed(bencher: divan::Bencher, density: f64) {
     punch(bencher, density, Cells::Mixed);
+}
+
+/// The paper's scene with a pre-broken fine zone, contact by `method`.
+fn fragmenting_scene(bencher: divan::Bencher, method: ContactMethod) {
+    let mut scene = Scene::paper(1.0);
+    scene.mesh.density = 10.0;
+    scene.contact.method = method;
+    let mut sim = match Simulation::new(&scene) {
+        Ok(s) => s,
+        Err(e) => panic!("paper scene invalid: {e}"),
+    };
+    let sys = sim.system_mut();
+    let corner = match sys.indenter() {
+        Some(ind) => Vec2::new(ind.half_width, ind.bottom),
+        None => panic!("the paper scene has an indenter"),
+    };
+    let near = |i: u32| (sys.elements().c[i as usize] - corner).norm() < 2.0;
+    let bonds = sys.bonds();
+    let broken: Vec<u32> = (0..bonds.len() as u32)
+        .filter(|&k| near(bonds.a[k as usize]) && near(bonds.b[k as usize]))
+        .collect();
+    sys.apply_fracture(&broken, &[]);
+    if let Err(h) = sys.run(2000) {
+        panic!("fragmenting scene diverged before timing: {h}");
+    }
+    let elements = sys.elements().len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            if let Err(h) = sys.run(STEPS) {
+                panic!("fragmenting scene diverged: {h}");
+            }
+        });
+}
+
+/// The pre-broken fine zone, half-edge and potential contact.
+#[divan::bench(args = ["half-edge", "potential"], sample_count = 10)]
+fn fragmenting(bencher: divan::Bencher, method: &str) {
+    let method = if method == "potential" {
+        ContactMethod::Potential
+    } else {
+        ContactMethod::HalfEdge
+    };
+    fragmenting_scene(bencher, method);
 }
