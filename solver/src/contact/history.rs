@@ -47,6 +47,8 @@ pub struct ContactHistory {
     next_shear: FxMap<PointKey, f64>,
     /// State of every pair `(i, j)`, `i < j`, that has ever touched.
     pairs: FxMap<(u32, u32), PairState>,
+    /// The pairs touching at the last step, sorted: the only ones that can still be in touch.
+    touching: Vec<(u32, u32)>,
 }
 
 impl ContactHistory {
@@ -76,15 +78,23 @@ impl ContactHistory {
     /// Ends a step: `touching` (sorted, deduplicated) are the pairs with a contact point now; new
     /// ones start in touch, and every other known pair has separated. This step's springs become
     /// the history.
+    ///
+    /// A pair can only be in touch if it touched at the last step (a pair is known once it
+    /// touches, and separates for good the first step it does not), so only those are visited,
+    /// not every pair that ever touched.
     pub fn end_step(&mut self, touching: &[(u32, u32)]) {
         for p in touching {
             self.pairs.entry(*p).or_insert(PairState::InTouch);
         }
-        for (p, s) in self.pairs.iter_mut() {
-            if touching.binary_search(p).is_err() {
+        for p in &self.touching {
+            if touching.binary_search(p).is_err()
+                && let Some(s) = self.pairs.get_mut(p)
+            {
                 *s = PairState::Separated;
             }
         }
+        self.touching.clear();
+        self.touching.extend_from_slice(touching);
         std::mem::swap(&mut self.shear, &mut self.next_shear);
         self.next_shear.clear();
     }

@@ -36,6 +36,23 @@ use history::ContactHistory;
 use law::point_force;
 use potential::{Clipper, Pyramid};
 
+/// (cohesion Pa, friction coefficient) of each pair state ([`ContactParams::strength`]).
+#[derive(Clone, Copy, Debug)]
+struct Strengths {
+    in_touch: (Real, Real),
+    separated: (Real, Real),
+}
+
+impl Strengths {
+    #[inline]
+    fn of(&self, state: PairState) -> (Real, Real) {
+        match state {
+            PairState::InTouch => self.in_touch,
+            PairState::Separated => self.separated,
+        }
+    }
+}
+
 /// One applied contact force, kept for the energy ledger.
 #[derive(Clone, Copy, Debug)]
 struct Applied {
@@ -172,6 +189,14 @@ impl Contacts {
         }
     }
 
+    /// The (cohesion, friction coefficient) of both pair states, computed once per evaluation.
+    fn strengths(&self) -> Strengths {
+        Strengths {
+            in_touch: self.params.strength(PairState::InTouch),
+            separated: self.params.strength(PairState::Separated),
+        }
+    }
+
     fn bonded(&self, bonds: &Bonds, i: u32, j: u32) -> bool {
         self.neighbours[i as usize]
             .iter()
@@ -235,9 +260,10 @@ impl Contacts {
         }
         let mut energy = 0.0;
         scratch.touching.clear();
+        let strengths = self.strengths();
         for c in &scratch.found {
             let pair = (c.a.min(c.b), c.a.max(c.b));
-            let (cohesion, mu) = self.params.strength(self.history.pair(&pair));
+            let (cohesion, mu) = strengths.of(self.history.pair(&pair));
             energy += self.apply_contact(el, c, cohesion, mu, dt, &mut scratch.applied);
             scratch.touching.push(pair);
         }
@@ -271,6 +297,7 @@ impl Contacts {
         scratch: &mut Scratch,
     ) -> Real {
         let p = 0.25 * self.params.normal_stiffness;
+        let strengths = self.strengths();
         let mut energy = 0.0;
         scratch.touching.clear();
         for &(i, j) in &self.broad.pairs {
@@ -299,7 +326,7 @@ impl Contacts {
             // friction also resists a relative rotation of the faces, as the half-edge law's
             // trapezoidal points do.
             let fn_ = f_a.norm();
-            let (cohesion, mu) = self.params.strength(self.history.pair(&pair));
+            let (cohesion, mu) = strengths.of(self.history.pair(&pair));
             let h = 0.5 * (el.size[ai] + el.size[bi]);
             let ks = self.params.shear_stiffness / h * (0.5 * r.length);
             if fn_ > 0.0 && ks > 0.0 {

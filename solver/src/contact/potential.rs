@@ -51,6 +51,55 @@ pub struct Clipper {
     sector: Vec<Vec2>,
 }
 
+/// Where convex `p` lies against the half-plane `y·n ≤ d`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Inside,
+    Outside,
+    Across,
+}
+
+/// Which side of `y·n ≤ d` the vertices of `p` are on (a vertex on the line counts as inside).
+#[inline]
+fn side(p: &[Vec2], n: Vec2, d: Real) -> Side {
+    let (mut inside, mut outside) = (false, false);
+    for v in p {
+        if v.dot(&n) - d <= 0.0 {
+            inside = true;
+        } else {
+            outside = true;
+        }
+    }
+    match (inside, outside) {
+        (true, false) => Side::Inside,
+        (false, _) => Side::Outside,
+        (true, true) => Side::Across,
+    }
+}
+
+/// `p` clipped to both half-planes of a wedge, into `out` (empty if it misses). What
+/// [`clip_half_plane`] would give twice, skipping the clips that keep or drop everything.
+#[inline]
+fn clip_wedge(p: &[Vec2], wedge: &[(Vec2, Real); 2], tmp: &mut Vec<Vec2>, out: &mut Vec<Vec2>) {
+    out.clear();
+    let (s0, s1) = (
+        side(p, wedge[0].0, wedge[0].1),
+        side(p, wedge[1].0, wedge[1].1),
+    );
+    if s0 == Side::Outside || s1 == Side::Outside {
+        return;
+    }
+    match (s0, s1) {
+        (Side::Inside, Side::Inside) => out.extend_from_slice(p),
+        (Side::Across, Side::Inside) => clip_half_plane(p, wedge[0].0, wedge[0].1, out),
+        (Side::Inside, Side::Across) => clip_half_plane(p, wedge[1].0, wedge[1].1, out),
+        _ => {
+            clip_half_plane(p, wedge[0].0, wedge[0].1, tmp);
+            clip_half_plane(tmp, wedge[1].0, wedge[1].1, out);
+        }
+    }
+}
+
 /// Keeps the part of convex `p` where `y·n ≤ d` (Sutherland–Hodgman), into `out`.
 #[inline]
 fn clip_half_plane(p: &[Vec2], n: Vec2, d: Real, out: &mut Vec<Vec2>) {
@@ -184,9 +233,7 @@ impl Clipper {
         };
         let (ca, cb) = (a.centroid, b.centroid);
         for j in 0..a.points.len() {
-            let [w0, w1] = a.wedge(j);
-            clip_half_plane(&self.overlap, w0.0, w0.1, &mut self.a);
-            clip_half_plane(&self.a, w1.0, w1.1, &mut self.sector);
+            clip_wedge(&self.overlap, &a.wedge(j), &mut self.a, &mut self.sector);
             if self.sector.is_empty() {
                 continue;
             }
@@ -197,9 +244,7 @@ impl Clipper {
                 let (piece, grad_b, hb) = if rigid {
                     (&self.sector, Vec2::zeros(), None)
                 } else {
-                    let [u0, u1] = b.wedge(k);
-                    clip_half_plane(&self.sector, u0.0, u0.1, &mut self.a);
-                    clip_half_plane(&self.a, u1.0, u1.1, &mut self.b);
+                    clip_wedge(&self.sector, &b.wedge(k), &mut self.a, &mut self.b);
                     if self.b.is_empty() {
                         continue;
                     }
