@@ -34,7 +34,7 @@ pub struct ContactParams {
     pub separation_cohesion: Real,
     /// Verlet skin as a fraction of the smallest element size, − (default: 0.5).
     pub skin: Real,
-    /// How the normal force is found (default: half-edge).
+    /// How the normal force is found (default: potential).
     pub method: ContactMethod,
 }
 
@@ -43,12 +43,13 @@ pub struct ContactParams {
 #[serde(rename_all = "kebab-case")]
 pub enum ContactMethod {
     /// Half-edges pressing on faces, each point a penalty spring `K_n d / h` ([`super::detect`]).
-    /// Not conservative: a point's depth jumps when it changes face.
-    #[default]
+    /// Not conservative: a point's depth jumps when it changes face, and post-peak fragmenting
+    /// runs gained energy until they diverged. Kept to compare with.
     HalfEdge,
     /// The gradient of an energy over the overlap of two polygons ([`super::potential`]),
     /// `p = K_n / 4` (the half-edge traction for squares), with two tangential springs at the
-    /// ends of the contact; the normal force is conservative by construction.
+    /// ends of the contact; the normal force is conservative by construction (default).
+    #[default]
     Potential,
 }
 
@@ -62,7 +63,7 @@ impl Default for ContactParams {
             separation_friction_deg: 0.0,
             separation_cohesion: 0.0,
             skin: 0.5,
-            method: ContactMethod::HalfEdge,
+            method: ContactMethod::Potential,
         }
     }
 }

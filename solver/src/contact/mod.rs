@@ -5,16 +5,19 @@
 //!   last build, or when bonds have broken. Bonded pairs are excluded while their bond holds.
 //! * Only free faces (edges not covered by an intact bond) take part, so elements inside intact ice,
 //!   whose corners overlap by bond-sized amounts, never see contact.
-//! * [`detect`]: half-edge-to-face detection between convex polygons, pure functions with their
-//!   sign conventions.
+//! * [`potential`] (the default, [`ContactMethod::Potential`]): the normal force of a pair is the
+//!   exact gradient of an energy over the overlap of the two polygons, so it cannot create energy;
+//!   two tangential springs at the ends of the contact carry friction and cohesion.
+//! * [`detect`] ([`ContactMethod::HalfEdge`], kept to compare with): half-edge-to-face detection
+//!   between convex polygons, pure functions with their sign conventions.
 //! * [`law`]: the force law — normal penalty, incremental tangential spring, Coulomb limit with
 //!   cohesion — and its parameters.
 //! * [`history`]: tangential springs and pair states from step to step.
 //! * [`Contacts`] (here): the manager that runs them each step and applies the forces to both
 //!   bodies' generalised forces.
 //!
-//! Every pair is tested both ways with half weight, so face-to-face contact is neither counted
-//! twice nor one-sided. The force on B acts at the material point of B under the contact point.
+//! With half-edges, every pair is tested both ways with half weight, so face-to-face contact is
+//! neither counted twice nor one-sided. The force on B acts at the material point of B under the contact point.
 //! (Vertex-to-edge contact with vertex tributaries was tried first: at corners and element
 //! junctions its forces jump, and an undamped impact then gained 50% energy.)
 
