@@ -59,12 +59,14 @@ impl System {
     }
 
     /// An upper bound of the highest frequency the contact springs alone can give any element,
-    /// rad/s (0 without contact): every face of element i carries a normal spring of traction
+    /// rad/s (0 without contact): every face of element i carries contact springs of traction
     /// stiffness κ (Pa/m) against an equal element, so by Cauchy–Schwarz
     /// `ω_i² ≤ 2 κ P_i (1/m_i + r_i²/j_i)`, with P the perimeter, r the largest vertex arm and j
-    /// the smaller eigenvalue of the element's second moment of mass. κ is the contact law's:
-    /// `K_n/h` (half-edge) or `(K_n/4)·2/h_min` (potential, `h_min` the smallest centroid–edge
-    /// distance); against the rigid indenter, `K/h` or `(K/2)/h_min` without the 2.
+    /// the smaller eigenvalue of the element's second moment of mass. κ is the contact law's
+    /// normal stiffness, `K_n/h` (half-edge) or `(K_n/4)·2/h_min` (potential, `h_min` the
+    /// smallest centroid–edge distance), or its tangential one `K_s/h` if larger (the two act
+    /// on orthogonal components); against the rigid indenter, `K/h` or `(K/2)/h_min` without
+    /// the 2.
     ///
     /// The step takes the larger of this and the bonded assembly's frequency, not their sum: a
     /// contact replaces the bond of a face it touches, and while the contact is much softer than
@@ -96,11 +98,16 @@ impl System {
             if el.mass[i] <= 0.0 || j_min <= 0.0 {
                 continue;
             }
+            // The tangential springs act across the normal ones, so the larger of the two
+            // bounds the face's energy: K_s/h per unit length, twice for an equal partner.
+            let shear = 2.0 * params.shear_stiffness / el.size[i];
             let kappa = match params.method {
                 ContactMethod::HalfEdge => {
-                    (2.0 * params.normal_stiffness).max(indenter) / el.size[i]
+                    ((2.0 * params.normal_stiffness).max(indenter) / el.size[i]).max(shear)
                 }
-                ContactMethod::Potential => (params.normal_stiffness).max(0.5 * indenter) / h_min,
+                ContactMethod::Potential => {
+                    (params.normal_stiffness.max(0.5 * indenter) / h_min).max(shear)
+                }
             };
             w2 = w2.max(kappa * perimeter * (1.0 / el.mass[i] + arm * arm / j_min));
         }
