@@ -34,6 +34,19 @@ fn main() {
     divan::main();
 }
 
+/// Times `STEPS` steps of `sys` per iteration, counting element-steps. A diverged run would make
+/// the number meaningless, so it fails loudly, naming `what`.
+fn time_steps(bencher: divan::Bencher, sys: &mut System, what: &str) {
+    let elements = sys.elements().len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            if let Err(h) = sys.run(STEPS) {
+                panic!("{what} diverged: {h}");
+            }
+        });
+}
+
 fn block(n: usize) -> System {
     let mesh = solver::mesh::structured_quads(Vec2::zeros(), n as f64 * 0.1, n as f64 * 0.1, n, n);
     let mut sys = System::new(
@@ -56,15 +69,7 @@ fn block(n: usize) -> System {
 #[divan::bench(args = [32, 100, 316], sample_count = 10)]
 fn bonded_block(bencher: divan::Bencher, n: usize) {
     let mut sys = block(n);
-    let elements = sys.elements().len();
-    bencher
-        .counter(ItemsCount::new(elements * STEPS as usize))
-        .bench_local(|| {
-            // A diverged run would make the number meaningless: fail loudly.
-            if let Err(h) = sys.run(STEPS) {
-                panic!("benchmark block diverged: {h}");
-            }
-        });
+    time_steps(bencher, &mut sys, "benchmark block");
 }
 
 /// The paper's scene at mesh density `density` (853, 1822 and 5005 elements).
@@ -78,14 +83,7 @@ fn paper_scene(bencher: divan::Bencher, density: f64) {
     };
     let sys = sim.system_mut();
     sys.time_step();
-    let elements = sys.elements().len();
-    bencher
-        .counter(ItemsCount::new(elements * STEPS as usize))
-        .bench_local(|| {
-            if let Err(h) = sys.run(STEPS) {
-                panic!("paper scene diverged: {h}");
-            }
-        });
+    time_steps(bencher, sys, "paper scene");
 }
 
 /// The Tresca punch at mesh `density` on `cells`, advanced to 2 cm of penetration before timing.
@@ -118,14 +116,7 @@ fn punch(bencher: divan::Bencher, density: f64, cells: Cells) {
         panic!("punch scene stopped before timing: {:?}", out.reason);
     }
     let sys = sim.system_mut();
-    let elements = sys.elements().len();
-    bencher
-        .counter(ItemsCount::new(elements * STEPS as usize))
-        .bench_local(|| {
-            if let Err(h) = sys.run(STEPS) {
-                panic!("punch scene diverged: {h}");
-            }
-        });
+    time_steps(bencher, sys, "punch scene");
 }
 
 /// The Tresca punch on squares.
@@ -163,14 +154,7 @@ fn fragmenting_scene(bencher: divan::Bencher, method: ContactMethod) {
     if let Err(h) = sys.run(2000) {
         panic!("fragmenting scene diverged before timing: {h}");
     }
-    let elements = sys.elements().len();
-    bencher
-        .counter(ItemsCount::new(elements * STEPS as usize))
-        .bench_local(|| {
-            if let Err(h) = sys.run(STEPS) {
-                panic!("fragmenting scene diverged: {h}");
-            }
-        });
+    time_steps(bencher, sys, "fragmenting scene");
 }
 
 /// The pre-broken fine zone, half-edge and potential contact.

@@ -3,8 +3,9 @@
 //! * [`broad`]: sort-and-sweep over bounding boxes grown by a Verlet skin. The candidate list is
 //!   rebuilt only when some element (or the indenter) has moved more than half the skin since the
 //!   last build, or when bonds have broken. Bonded pairs are excluded while their bond holds.
-//! * Only free faces (edges not covered by an intact bond) take part, so elements inside intact ice,
-//!   whose corners overlap by bond-sized amounts, never see contact.
+//! * Only elements with a free face (an edge not covered by an intact bond) take part, so
+//!   elements inside intact ice, whose corners overlap by bond-sized amounts, never see contact.
+//!   The half-edge law uses only the free faces themselves; the potential uses whole polygons.
 //! * [`potential`] (the default, [`ContactMethod::Potential`]): the normal force of a pair is the
 //!   exact gradient of an energy over the overlap of the two polygons, so it cannot create energy;
 //!   two tangential springs at the ends of the contact carry friction and cohesion.
@@ -17,7 +18,8 @@
 //!   bodies' generalised forces.
 //!
 //! With half-edges, every pair is tested both ways with half weight, so face-to-face contact is
-//! neither counted twice nor one-sided. The force on B acts at the material point of B under the contact point.
+//! neither counted twice nor one-sided. The force on B acts at the material point of B under the
+//! contact point.
 //! (Vertex-to-edge contact with vertex tributaries was tried first: at corners and element
 //! junctions its forces jump, and an undamped impact then gained 50% energy.)
 
@@ -318,11 +320,11 @@ impl Contacts {
             };
             let pair = (i, j);
             scratch.touching.push(pair);
-            let inv_ta = inverse_transpose(&el.f[ai]);
-            let inv_tb = inverse_transpose(&el.f[bi]);
+            let inv_a = inverse(&el.f[ai]);
+            let inv_b = inverse(&el.f[bi]);
             let mut f_a = -r.force_b * p;
-            let mut g_a = r.moment_a * inv_ta * p;
-            let mut g_b = r.moment_b * inv_tb * p;
+            let mut g_a = r.moment_a * inv_a.transpose() * p;
+            let mut g_b = r.moment_b * inv_b.transpose() * p;
             energy += p * r.energy;
             // Tangential springs at the two ends of the contact (the overlap's diameter), each
             // with half its length, across the normal force's direction: two points, so that the
@@ -335,8 +337,6 @@ impl Contacts {
             if fn_ > 0.0 && ks > 0.0 {
                 let t = perp(&(f_a / fn_));
                 let limit = 0.5 * (cohesion * r.length + mu * fn_);
-                let inv_a = el.f[ai].try_inverse().unwrap_or_else(Mat2::identity);
-                let inv_b = el.f[bi].try_inverse().unwrap_or_else(Mat2::identity);
                 // The ends ordered along the tangent, so each spring keeps its end.
                 let mut ends = r.ends;
                 if ends[0].dot(&t) > ends[1].dot(&t) {
@@ -388,7 +388,7 @@ impl Contacts {
                 points_ind += 1;
                 energy += p_ind * r.energy;
                 let f_a = -r.force_b * p_ind;
-                let g_a = r.moment_a * inverse_transpose(&el.f[i]) * p_ind;
+                let g_a = r.moment_a * inverse(&el.f[i]).transpose() * p_ind;
                 apply_general(el, &mut scratch.general, e, f_a, g_a);
                 total -= f_a;
                 if f_a.y < 0.0 {
@@ -545,9 +545,9 @@ impl Contacts {
 /// the contact: this and the one below), in the point slot of [`history::PointKey`].
 const POTENTIAL_POINT: u32 = u32::MAX;
 
-/// `F⁻ᵀ` (identity for a singular F; the step reports such an element as degenerate).
-fn inverse_transpose(f: &Mat2) -> Mat2 {
-    f.try_inverse().unwrap_or_else(Mat2::identity).transpose()
+/// `F⁻¹` (identity for a singular F; the step reports such an element as degenerate).
+fn inverse(f: &Mat2) -> Mat2 {
+    f.try_inverse().unwrap_or_else(Mat2::identity)
 }
 
 /// Adds a generalised force to element `element` and keeps it for the ledger.

@@ -337,7 +337,6 @@ mod tests {
                 vec2(0.0, 0.0),
             ),
         ];
-        let mut clip = Clipper::default();
         for (ra, rb, cb0, fa0, fb0, ca0) in cases {
             let (xa, xb) = (centroid_of(ra), centroid_of(rb));
             for rigid in [false, true] {
@@ -356,8 +355,8 @@ mod tests {
                         mat2(s[8], s[9], s[10], s[11]),
                     )
                 };
-                let mut clip2 = Clipper::default();
-                let mut energy = |s: &[Real; 12]| {
+                let mut clip = Clipper::default();
+                let mut integrals = |s: &[Real; 12]| {
                     let (ca, fa, cb, fb) = unpack(s);
                     let (pa, pb) = (placed(ra, xa, ca, &fa), placed(rb, xb, cb, &fb));
                     let a = Pyramid {
@@ -368,35 +367,24 @@ mod tests {
                         points: &pb,
                         centroid: cb,
                     };
-                    clip2.pair(&a, &b, rigid).map_or(0.0, |r| r.energy)
+                    clip.pair(&a, &b, rigid)
                 };
                 let s0 = pack(ca0, fa0, cb0, fb0);
-                let (pa, pb) = (placed(ra, xa, ca0, &fa0), placed(rb, xb, cb0, &fb0));
-                let a = Pyramid {
-                    points: &pa,
-                    centroid: ca0,
-                };
-                let b = Pyramid {
-                    points: &pb,
-                    centroid: cb0,
-                };
-                let r = clip.pair(&a, &b, rigid).expect("the cases overlap");
+                let r = integrals(&s0).expect("the cases overlap");
                 assert!(r.energy > 0.0);
                 let ga = r.moment_a * fa0.try_inverse().unwrap().transpose();
                 let gb = r.moment_b * fb0.try_inverse().unwrap().transpose();
-                let mut analytic = pack(-r.force_b, ga, r.force_b, gb);
+                let analytic = pack(-r.force_b, ga, r.force_b, gb);
                 let scale = r.force_b.norm().max(ga.norm());
                 let h = 1e-7;
+                // A rigid B has no potential to differentiate: only A's coordinates are compared.
                 let dofs = if rigid { 6 } else { 12 };
-                if rigid {
-                    // Moving B moves a rigid body: only A's coordinates are compared.
-                    analytic[6..].fill(0.0);
-                }
                 for d in 0..dofs {
                     let (mut sp, mut sm) = (s0, s0);
                     sp[d] += h;
                     sm[d] -= h;
-                    let fd = -(energy(&sp) - energy(&sm)) / (2.0 * h);
+                    let energy = |r: Option<PairIntegrals>| r.map_or(0.0, |r| r.energy);
+                    let fd = -(energy(integrals(&sp)) - energy(integrals(&sm))) / (2.0 * h);
                     assert!(
                         (fd - analytic[d]).abs() <= 1e-6 * scale,
                         "rigid {rigid}, dof {d}: {fd} vs {}",
