@@ -33,7 +33,8 @@ pub struct Energies {
     /// Energy dissipated by plastic flow in the elements.
     pub plastic: Real,
     /// Energy dissipated in contact (friction), derived from the contact work:
-    /// `W_indenter − W_contact→elements − contact`. Must be ≥ 0 up to the contact law's numerical
+    /// `W_indenter − W_contact→elements − contact − released` (released: contact energy a split
+    /// let go, booked as fracture). Must be ≥ 0 up to the contact law's numerical
     /// error; a negative value means the contact discretisation created energy.
     pub friction: Real,
 }
@@ -67,6 +68,8 @@ pub(crate) struct Ledger {
     /// Work of contact forces on the elements, and of the indenter on the contact springs.
     pub contact_work: Real,
     pub indenter_work: Real,
+    /// Contact energy released by splits (booked as fracture, so not friction).
+    pub contact_released: Real,
     /// Fracture energy and plastic dissipation booked so far.
     pub fracture: Real,
     pub plastic: Real,
@@ -117,7 +120,10 @@ impl Ledger {
                 external_work: self.work + self.indenter_work,
                 damping: self.damping,
                 contact: p.contact_stored,
-                friction: self.indenter_work - self.contact_work - p.contact_stored,
+                friction: self.indenter_work
+                    - self.contact_work
+                    - p.contact_stored
+                    - self.contact_released,
                 fracture: self.fracture,
                 plastic: self.plastic,
             };

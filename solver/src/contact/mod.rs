@@ -23,6 +23,7 @@
 //! (Vertex-to-edge contact with vertex tributaries was tried first: at corners and element
 //! junctions its forces jump, and an undamped impact then gained 50% energy.)
 
+pub mod birth;
 pub mod broad;
 pub mod detect;
 pub mod history;
@@ -35,6 +36,7 @@ use crate::bond::{BondState, Bonds};
 use crate::element::Elements;
 use crate::indenter::Indenter;
 use crate::math::{Mat2, Real, Vec2, ddot, outer, perp};
+use birth::{Births, shifted};
 use broad::BroadPhase;
 use detect::{Body, Candidate, INDENTER, Shapes, bounds, faces_of, half_edge_contacts};
 use history::ContactHistory;
@@ -116,6 +118,12 @@ pub struct Contacts {
     /// Free-edge mask of each element (bit k: edge k is not covered by an intact bond).
     free: Vec<u64>,
     history: ContactHistory,
+    /// Energy offsets of element pairs and of elements against the indenter ([`birth`]).
+    births: Births<(u32, u32)>,
+    births_indenter: Births<u32>,
+    /// Elements a break or a split changed since the last evaluation, sorted: their new pairs
+    /// are born at zero energy.
+    reborn: Vec<u32>,
     shapes: Shapes,
     scratch: Scratch,
 }
@@ -137,6 +145,9 @@ impl Contacts {
             neighbours: Vec::new(),
             free: Vec::new(),
             history: ContactHistory::default(),
+            births: Births::default(),
+            births_indenter: Births::default(),
+            reborn: Vec::new(),
             shapes: Shapes::default(),
             scratch: Scratch::default(),
         };
@@ -185,6 +196,11 @@ impl Contacts {
             let k = k as usize;
             let (a, b) = (bonds.a[k], bonds.b[k]);
             let [ea, eb] = bonds.edge_index[k];
+            // An element that had no free edge had no candidate pairs but this one: the next
+            // evaluation rebuilds them, so that its new pairs are born while it is reborn.
+            if self.free[a as usize] == 0 || self.free[b as usize] == 0 {
+                self.broad.invalidate();
+            }
             self.free[a as usize] |= 1u64 << ea;
             self.free[b as usize] |= 1u64 << eb;
             let pair = (a.min(b), a.max(b));
@@ -192,6 +208,23 @@ impl Contacts {
                 self.broad.pairs.insert(at, pair);
             }
         }
+    }
+
+    /// Elements `changed` were just changed by a break or a split: the pairs of theirs that
+    /// the next evaluation finds and that did not touch at the last one start at zero energy
+    /// ([`birth`]).
+    pub fn reborn(&mut self, changed: impl IntoIterator<Item = u32>) {
+        if self.params.method != ContactMethod::Potential {
+            return;
+        }
+        self.reborn.extend(changed);
+        self.reborn.sort_unstable();
+        self.reborn.dedup();
+    }
+
+    #[inline]
+    fn is_reborn(&self, i: u32) -> bool {
+        !self.reborn.is_empty() && self.reborn.binary_search(&i).is_ok()
     }
 
     /// The (cohesion, friction coefficient) of both pair states, computed once per evaluation.
@@ -305,6 +338,7 @@ impl Contacts {
         let strengths = self.strengths();
         let mut energy = 0.0;
         scratch.touching.clear();
+        self.births.begin();
         for &(i, j) in &self.broad.pairs {
             let (ai, bi) = (i as usize, j as usize);
             let a = Pyramid {
@@ -320,12 +354,19 @@ impl Contacts {
             };
             let pair = (i, j);
             scratch.touching.push(pair);
+            // The energy above the pair's birth offset, and its force factor.
+            let reborn = self.is_reborn(i) || self.is_reborn(j);
+            let (stored, factor) = self.births.energy(pair, p * r.energy, reborn);
+            if factor == 0.0 {
+                continue;
+            }
+            let pf = p * factor;
             let inv_a = inverse(&el.f[ai]);
             let inv_b = inverse(&el.f[bi]);
-            let mut f_a = -r.force_b * p;
-            let mut g_a = r.moment_a * inv_a.transpose() * p;
-            let mut g_b = r.moment_b * inv_b.transpose() * p;
-            energy += p * r.energy;
+            let mut f_a = -r.force_b * pf;
+            let mut g_a = r.moment_a * inv_a.transpose() * pf;
+            let mut g_b = r.moment_b * inv_b.transpose() * pf;
+            energy += stored;
             // Tangential springs at the two ends of the contact (the overlap's diameter), each
             // with half its length, across the normal force's direction: two points, so that the
             // friction also resists a relative rotation of the faces, as the half-edge law's
@@ -360,6 +401,7 @@ impl Contacts {
             apply_general(el, &mut scratch.general, i, f_a, g_a);
             apply_general(el, &mut scratch.general, j, -f_a, g_b);
         }
+        self.births.end();
         let points_ee = scratch.touching.len();
         scratch.touching.sort_unstable();
         scratch.touching.dedup();
@@ -376,6 +418,7 @@ impl Contacts {
             };
             let p_ind = 0.5 * ind.stiffness;
             let mut total = Vec2::zeros();
+            self.births_indenter.begin();
             for &e in &self.broad.near_indenter {
                 let i = e as usize;
                 let a = Pyramid {
@@ -386,9 +429,15 @@ impl Contacts {
                     continue;
                 };
                 points_ind += 1;
-                energy += p_ind * r.energy;
-                let f_a = -r.force_b * p_ind;
-                let g_a = r.moment_a * inverse(&el.f[i]).transpose() * p_ind;
+                let reborn = self.is_reborn(e);
+                let (stored, factor) = self.births_indenter.energy(e, p_ind * r.energy, reborn);
+                if factor == 0.0 {
+                    continue;
+                }
+                energy += stored;
+                let pf = p_ind * factor;
+                let f_a = -r.force_b * pf;
+                let g_a = r.moment_a * inverse(&el.f[i]).transpose() * pf;
                 apply_general(el, &mut scratch.general, e, f_a, g_a);
                 total -= f_a;
                 if f_a.y < 0.0 {
@@ -397,10 +446,83 @@ impl Contacts {
                     self.indenter.points.push((r.centroid.x, -f_a.y, r.length));
                 }
             }
+            self.births_indenter.end();
             self.indenter.force = total;
         }
+        self.reborn.clear();
         self.active_points = (points_ee, points_ind);
         energy
+    }
+
+    /// Elements `parents` are about to split: every pair of theirs that touched at the last
+    /// evaluation keeps its energy at the current placement through the split ([`birth`]).
+    pub fn before_splits(&mut self, el: &Elements, indenter: Option<&Indenter>, parents: &[u32]) {
+        if self.params.method != ContactMethod::Potential || parents.is_empty() {
+            return;
+        }
+        let is_parent = |e: u32| parents.contains(&e);
+        let placed =
+            |i: usize| -> Vec<Vec2> { el.ref_polygon(i).iter().map(|x| el.place(i, x)).collect() };
+        let p = 0.25 * self.params.normal_stiffness;
+        let held: Vec<((u32, u32), Real)> = self
+            .births
+            .last()
+            .iter()
+            .filter(|((i, j), _)| is_parent(*i) || is_parent(*j))
+            .copied()
+            .collect();
+        for ((i, j), u0) in held {
+            let (pa, pb) = (placed(i as usize), placed(j as usize));
+            let a = Pyramid {
+                points: &pa,
+                centroid: el.c[i as usize],
+            };
+            let b = Pyramid {
+                points: &pb,
+                centroid: el.c[j as usize],
+            };
+            let u = self
+                .scratch
+                .clipper
+                .pair(&a, &b, false)
+                .map_or(0.0, |r| p * r.energy);
+            self.births.hold((i, j), shifted(u, u0));
+        }
+        let Some(ind) = indenter else {
+            return;
+        };
+        let outline = ind.corners();
+        let rigid = Pyramid {
+            points: &outline,
+            centroid: Vec2::zeros(),
+        };
+        let p_ind = 0.5 * ind.stiffness;
+        let held: Vec<(u32, Real)> = self
+            .births_indenter
+            .last()
+            .iter()
+            .filter(|(e, _)| is_parent(*e))
+            .copied()
+            .collect();
+        for (e, u0) in held {
+            let pa = placed(e as usize);
+            let a = Pyramid {
+                points: &pa,
+                centroid: el.c[e as usize],
+            };
+            let u = self
+                .scratch
+                .clipper
+                .pair(&a, &rigid, true)
+                .map_or(0.0, |r| p_ind * r.energy);
+            self.births_indenter.hold(e, shifted(u, u0));
+        }
+    }
+
+    /// Contact energy released since the last call (pairs whose split left them less overlap
+    /// than their energy), J/m: fracture energy.
+    pub fn take_released(&mut self) -> Real {
+        self.births.take_released() + self.births_indenter.take_released()
     }
 
     /// Half-edges of `a` pressing on faces of `b`.

@@ -39,6 +39,12 @@ impl System {
         if full {
             self.ledger.plastic = forces.plastic;
         }
+        // Contact energy a split released (see `contact::birth`) is fracture energy.
+        if let Some(c) = self.contacts.as_mut() {
+            let released = c.take_released();
+            self.ledger.fracture += released;
+            self.ledger.contact_released += released;
+        }
         self.ledger.book(
             dt,
             StepPowers {
@@ -111,6 +117,12 @@ impl System {
         let before =
             self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
         let pb = self.bond_params.penalty_factor * self.law.elastic().young;
+        if let Some(c) = self.contacts.as_mut()
+            && !splits.is_empty()
+        {
+            let parents: Vec<u32> = splits.iter().map(|s| s.element).collect();
+            c.before_splits(&self.elements, self.indenter.as_ref(), &parents);
+        }
         self.scratch.changed.clear();
         let topo = Topology {
             elements: &mut self.elements,
@@ -125,6 +137,11 @@ impl System {
             } else {
                 c.rebuild_neighbours(&self.elements, &self.bonds);
             }
+            let bonds = &self.bonds;
+            let ends = breaks
+                .iter()
+                .flat_map(|&k| [bonds.a[k as usize], bonds.b[k as usize]]);
+            c.reborn(ends.chain(self.scratch.changed.iter().map(|&e| e as u32)));
         }
         // Energy that left the bonds (broken bonds, re-integrated pieces) is fracture energy.
         let after = self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
