@@ -315,3 +315,167 @@ fn block_on_slope(method: ContactMethod) {
         onset.tan()
     );
 }
+
+/// Failure that never triggers by itself (the tests break and split by hand).
+fn manual_failure(sys: &mut System) {
+    use solver::fracture::{FailureParams, PeakStrengths};
+    use solver::strength::{SizeEffect, SizeStrength};
+    let params = FailureParams {
+        bonds: false,
+        splits: false,
+        ..FailureParams::default()
+    };
+    let peak = PeakStrengths {
+        cohesion: 1e12,
+        friction_rad: 0.5,
+        tension: 1e12,
+    };
+    let size = SizeEffect {
+        curve: SizeStrength::Constant,
+        ..SizeEffect::default()
+    };
+    sys.enable_failure(params, peak, size);
+}
+
+/// Frictionless potential contact with normal penalty `kn`, energies booked every step.
+fn frictionless(kn: Real) -> ContactParams {
+    ContactParams {
+        friction_deg: 0.0,
+        cohesion: 0.0,
+        separation_friction_deg: 0.0,
+        separation_cohesion: 0.0,
+        normal_stiffness: kn,
+        method: ContactMethod::Potential,
+        ..ContactParams::default()
+    }
+}
+
+/// Undamped, energies booked every step.
+fn every_step() -> IntegratorParams {
+    IntegratorParams {
+        energy_interval: 1,
+        ..IntegratorParams::default()
+    }
+}
+
+/// The balance `KE + PE + contact + fracture − W` (no damping, no friction).
+fn balance(sys: &System) -> Real {
+    let e = sys.energies();
+    e.mechanical() + e.contact + e.fracture - e.external_work
+}
+
+/// A bond that breaks in compression hands its pair to contact at zero energy. Two bonded 1 m
+/// ice squares close at ±1 m/s, undamped and frictionless; once the bond holds a third of the
+/// kinetic energy it is broken by hand. Claims: the contact of the pair, born overlapping by the
+/// bond's compression, stores exactly 0 at its first evaluation (the plain potential stores `U`
+/// of that overlap, about `K_n / p_b` times the bond's energy: reported alongside); the bond's
+/// energy at the break is booked as fracture energy (to round-off); and over 1e5 steps after
+/// the break the balance `KE + PE + contact + fracture − W` stays within 0.5% of the initial
+/// kinetic energy, at the paper's K_n = 1e10 Pa and at 1e12 Pa (above the bond penalty
+/// 1.75e11 Pa), while the squares bounce apart. (The balance is taken from the first step after
+/// the break: the leapfrog's product-form kinetic energy jumps with the force at the break, by
+/// `Δt²/8 · (|f_new|² − |f_old|²)/m`, which is the scheme's energy, not the contact's; with both
+/// squares ringing near the step limit that is a tenth of the energy here.)
+#[test]
+fn a_broken_bond_hands_its_pair_to_contact_at_zero_energy() {
+    for kn in [1e10, 1e12] {
+        let m = mesh::structured_quads(vec2(0.0, 0.0), 2.0, 1.0, 2, 1);
+        let mut sys = System::new(&m, Elastic::default(), BondParams::default(), every_step());
+        manual_failure(&mut sys);
+        sys.enable_contact(frictionless(kn), None);
+        sys.elements_mut().v[0] = vec2(1.0, 0.0);
+        sys.elements_mut().v[1] = vec2(-1.0, 0.0);
+        let ke0: Real = (0..2).map(|i| sys.elements().kinetic_energy(i)).sum();
+        while sys.bonds().energy(sys.elements()) < ke0 / 3.0 {
+            sys.step().unwrap();
+            assert!(sys.steps() < 100_000, "the bond never took a third");
+        }
+        let bond = sys.bonds().energy(sys.elements());
+        assert_eq!(sys.apply_fracture(&[0], &[]), None);
+        sys.step().unwrap();
+        let birth = sys.contacts().unwrap().stored_energy();
+        let fracture = sys.energies().fracture;
+        let b0 = balance(&sys);
+        let mut worst: Real = 0.0;
+        for _ in 0..100_000 {
+            sys.step().unwrap();
+            worst = worst.max((balance(&sys) - b0).abs() / ke0);
+        }
+        let apart = sys.elements().v[1].x - sys.elements().v[0].x;
+        eprintln!(
+            "broken bond, K_n = {kn:.0e}: bond held {:.3} of KE, contact at birth {birth:.3e}, \
+             worst drift {worst:.2e}, separating at {apart:.3} m/s",
+            bond / ke0,
+        );
+        assert_eq!(birth, 0.0, "the contact was born with energy");
+        assert!(
+            (fracture - bond).abs() <= 1e-12 * ke0,
+            "fracture {fracture} against the bond's {bond}"
+        );
+        assert!(worst < 0.005, "drift {worst}");
+        assert!(apart > 0.0, "the squares did not bounce apart");
+    }
+}
+
+/// A split hands its contacts to its children with their energy. A 1 m ice square closes at
+/// 1 m/s on a fixed one, undamped and frictionless, not bonded to it; when the contact holds a
+/// quarter of the kinetic energy the moving square is split through its centroid by hand along
+/// the direction of motion, so both children press on the fixed square. Claims: the contact
+/// energy at the first evaluation after the split plus the contact energy it released (booked
+/// as fracture) equals, to 1e-12 relative, the contact energy of a copy of the system stepped
+/// without the split (the same placement). (The children's pyramid potentials over the same
+/// overlap sum to 3e-7 less than the parent's, so here that difference is released.) The balance
+/// `KE + PE + contact + fracture − W` from then on stays within 0.5% of the initial kinetic
+/// energy over 1e5 steps, while both children bounce back.
+#[test]
+fn a_split_hands_its_contacts_to_its_children() {
+    use solver::fracture::{SplitMode, SplitRequest};
+    let m = join(
+        mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1),
+        mesh::structured_quads(vec2(1.0, 0.0), 1.0, 1.0, 1, 1),
+    );
+    let mut sys = System::new(&m, Elastic::default(), BondParams::default(), every_step());
+    manual_failure(&mut sys);
+    sys.elements_mut().fixity[1] = FIX_X | FIX_Y;
+    sys.enable_contact(frictionless(1e10), None);
+    sys.elements_mut().v[0] = vec2(1.0, 0.0);
+    let ke0 = sys.elements().kinetic_energy(0);
+    while sys.contacts().unwrap().stored_energy() < ke0 / 4.0 {
+        sys.step().unwrap();
+        assert!(sys.steps() < 100_000, "the contact never took a quarter");
+    }
+    let mut unsplit = sys.clone();
+    unsplit.step().unwrap();
+    let reference = unsplit.contacts().unwrap().stored_energy();
+    let split = SplitRequest {
+        element: 0,
+        mode: SplitMode::Shear,
+        directions: (vec2(1.0, 0.0), vec2(1.0, 0.0)),
+    };
+    assert_eq!(sys.apply_fracture(&[], &[split]), None);
+    assert_eq!(sys.elements().len(), 3, "the split happened");
+    sys.step().unwrap();
+    let after = sys.contacts().unwrap().stored_energy();
+    let released = sys.energies().fracture;
+    let (ee, _) = sys.contacts().unwrap().active_points();
+    let b0 = balance(&sys);
+    let mut worst: Real = 0.0;
+    for _ in 0..100_000 {
+        sys.step().unwrap();
+        worst = worst.max((balance(&sys) - b0).abs() / ke0);
+    }
+    eprintln!(
+        "split in contact: contact {reference:.9e} unsplit, {after:.9e} split ({ee} pairs), \
+         released {released:.2e}, worst drift {worst:.2e}, child speeds {:.3} {:.3} m/s",
+        sys.elements().v[0].x,
+        sys.elements().v[2].x
+    );
+    assert_eq!(ee, 2, "both children press on the fixed square");
+    assert!(
+        ((after + released) / reference - 1.0).abs() < 1e-12,
+        "contact {reference} unsplit, {after} split and {released} released"
+    );
+    assert!(released >= 0.0 && released < 1e-3 * reference);
+    assert!(worst < 0.005, "drift {worst}");
+    assert!(sys.elements().v[0].x < 0.0 && sys.elements().v[2].x < 0.0);
+}

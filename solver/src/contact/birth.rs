@@ -24,11 +24,14 @@
 //! length, `(√U − √U₀)²` has a stiffness `∝ 1/L₀` along the slide; the vertex-crossing test then
 //! drifted 13% and the stiff impact diverged.)
 //!
-//! A split changes the shapes, hence `U`, of every pair of its parent. Before the split each pair
-//! energy `E` is taken at the current placement ([`Births::hold`]); at the next evaluation the
-//! pair of the child that keeps the parent's index gets the `U₀` with the same `E`,
-//! `√U₀ = √U − √E`. If `U < E`, then `U₀ = 0` and `E − U` is released, as is the whole `E` of a
-//! pair that no longer overlaps; the released energy is booked as fracture energy.
+//! A split changes the shapes, hence `U`, of every pair of its parent. Each pair that touched at
+//! the last evaluation is measured at the current placement just before the split (`E`) and
+//! again after it, as the pairs of the two children with the partner (or the partner's children)
+//! (`U_k`). The parent pair's energy is shared in proportion, `E_k = E U_k / ΣU`, each child pair
+//! taking the offset with that energy, `√U₀ = √U_k − √E_k`, so the contact energy and its
+//! direction of push are continuous through the split. If `ΣU < E` the children take the plain
+//! potential and `E − ΣU` is released, booked as fracture energy (the tangential springs keep
+//! their forces, see [`super::Contacts::before_splits`]).
 
 use crate::math::Real;
 
@@ -42,9 +45,6 @@ pub struct Births<K> {
     next: Vec<(K, Real)>,
     /// Position in `last` of the merge with this evaluation's keys.
     cursor: usize,
-    /// Energies that pairs keep across a split: `(key, E J/m, matched)`, sorted by key; consumed
-    /// by the next evaluation.
-    targets: Vec<(K, Real, bool)>,
     /// Energy released so far and not yet taken ([`Births::take_released`]), J/m.
     released: Real,
 }
@@ -54,7 +54,6 @@ impl<K: Ord + Copy> Births<K> {
     pub fn begin(&mut self) {
         self.cursor = 0;
         self.next.clear();
-        self.targets.sort_unstable_by_key(|a| a.0);
     }
 
     /// Pair `key` (keys in increasing order within an evaluation) has potential `u` ≥ 0, J/m;
@@ -73,19 +72,6 @@ impl<K: Ord + Copy> Births<K> {
             _ if reborn => u,
             _ => 0.0,
         };
-        if !self.targets.is_empty()
-            && let Ok(t) = self.targets.binary_search_by(|t| t.0.cmp(&key))
-        {
-            let (_, e, matched) = &mut self.targets[t];
-            *matched = true;
-            let (su, se) = (u.sqrt(), e.sqrt());
-            if su >= se {
-                u0 = (su - se) * (su - se);
-            } else {
-                u0 = 0.0;
-                self.released += *e - u;
-            }
-        }
         let out = if u0 <= 0.0 {
             (u, 1.0)
         } else if u > u0 {
@@ -100,16 +86,9 @@ impl<K: Ord + Copy> Births<K> {
         out
     }
 
-    /// Ends an evaluation: its pairs become the last ones; the energy of a held pair that no
-    /// longer touches is released.
+    /// Ends an evaluation: its pairs become the last ones.
     pub fn end(&mut self) {
         std::mem::swap(&mut self.last, &mut self.next);
-        for &(_, e, matched) in &self.targets {
-            if !matched {
-                self.released += e;
-            }
-        }
-        self.targets.clear();
     }
 
     /// The pairs touching at the last evaluation, with their `U₀`.
@@ -117,10 +96,28 @@ impl<K: Ord + Copy> Births<K> {
         &self.last
     }
 
-    /// Pair `key` must keep energy `e` (J/m) through the next evaluation (a split is about to
-    /// change its shapes).
-    pub fn hold(&mut self, key: K, e: Real) {
-        self.targets.push((key, e, false));
+    /// A split replaced the pairs `gone` (sorted) by `born`, `(key, U J/m)` at the current
+    /// placement, which share energy `e` (J/m, the gone pairs' energy just before the split):
+    /// each takes the offset with its share, as if it had touched at the last evaluation.
+    pub fn hand_over(&mut self, gone: &[K], born: &[(K, Real)], e: Real) {
+        self.last.retain(|(k, _)| gone.binary_search(k).is_err());
+        let total: Real = born.iter().map(|&(_, u)| u.max(0.0)).sum();
+        for &(k, u) in born {
+            let u = u.max(0.0);
+            let u0 = if total > e && total > 0.0 {
+                let share = e * u / total;
+                let d = u.sqrt() - share.sqrt();
+                d * d
+            } else {
+                0.0
+            };
+            self.last.retain(|(q, _)| *q != k);
+            self.last.push((k, u0));
+        }
+        if total <= e {
+            self.released += e - total;
+        }
+        self.last.sort_unstable_by(|a, b| a.0.cmp(&b.0));
     }
 
     /// Energy released since the last call, J/m.
@@ -169,21 +166,26 @@ mod tests {
         b.end();
     }
 
-    /// A held pair keeps its energy across a change of U: E = 1 held, U = 9 gives U₀ = (3 − 1)²
-    /// and E = 1; U = 0.25 < E releases 0.75 and stores 0.25; a held pair that is not seen
-    /// releases all of its E.
+    /// A split hands energy E = 2 to child pairs with U = 8 and 10: shares 8/9 and 10/9 of it,
+    /// offsets `(√U_k − √E_k)²`, so that the next evaluation at the same placement stores exactly
+    /// E in total (to 1e-15). Handing E = 20 to the same pairs stores all of ΣU = 18 (plain
+    /// potential) and releases 2.
     #[test]
-    fn held_pairs_keep_or_release_their_energy() {
-        let mut b = Births::<u32>::default();
-        b.hold(1, 1.0);
-        b.hold(2, 1.0);
-        b.hold(3, 2.0);
-        b.begin();
-        assert_eq!(b.energy(1, 9.0, true), (1.0, 1.0 / 3.0));
-        assert_eq!(b.energy(2, 0.25, true).0, 0.25);
-        b.end();
-        assert_eq!(b.take_released(), 0.75 + 2.0);
-        assert_eq!(b.take_released(), 0.0);
-        assert_eq!(b.last(), &[(1, 4.0), (2, 0.0)]);
+    fn a_split_hands_its_energy_to_the_children() {
+        for (e, stored, released) in [(2.0, 2.0, 0.0), (20.0, 18.0, 2.0)] {
+            let mut b = Births::<u32>::default();
+            b.begin();
+            b.energy(5, 3.0, true);
+            b.end();
+            b.hand_over(&[5], &[(5, 8.0), (9, 10.0)], e);
+            b.begin();
+            let total = b.energy(5, 8.0, false).0 + b.energy(9, 10.0, false).0;
+            b.end();
+            assert!(
+                (total - stored).abs() < 1e-15,
+                "stored {total}, expected {stored}"
+            );
+            assert_eq!(b.take_released(), released);
+        }
     }
 }

@@ -124,6 +124,9 @@ pub struct Contacts {
     /// Elements a break or a split changed since the last evaluation, sorted: their new pairs
     /// are born at zero energy.
     reborn: Vec<u32>,
+    /// Pairs and indenter contacts of elements about to split, with their energies, J/m.
+    split_pairs: Vec<((u32, u32), Real)>,
+    split_indenter: Vec<(u32, Real)>,
     shapes: Shapes,
     scratch: Scratch,
 }
@@ -148,6 +151,8 @@ impl Contacts {
             births: Births::default(),
             births_indenter: Births::default(),
             reborn: Vec::new(),
+            split_pairs: Vec::new(),
+            split_indenter: Vec::new(),
             shapes: Shapes::default(),
             scratch: Scratch::default(),
         };
@@ -454,16 +459,17 @@ impl Contacts {
         energy
     }
 
-    /// Elements `parents` are about to split: every pair of theirs that touched at the last
-    /// evaluation keeps its energy at the current placement through the split ([`birth`]).
+    /// Elements `parents` are about to split: the energy of every pair of theirs that touched at
+    /// the last evaluation is measured at the current placement, for [`Contacts::after_splits`]
+    /// to hand to the children ([`birth`]). (The tangential springs of the child that keeps the
+    /// parent's index keep their forces; the other child's start at zero.)
     pub fn before_splits(&mut self, el: &Elements, indenter: Option<&Indenter>, parents: &[u32]) {
+        self.split_pairs.clear();
+        self.split_indenter.clear();
         if self.params.method != ContactMethod::Potential || parents.is_empty() {
             return;
         }
         let is_parent = |e: u32| parents.contains(&e);
-        let placed =
-            |i: usize| -> Vec<Vec2> { el.ref_polygon(i).iter().map(|x| el.place(i, x)).collect() };
-        let p = 0.25 * self.params.normal_stiffness;
         let held: Vec<((u32, u32), Real)> = self
             .births
             .last()
@@ -472,51 +478,104 @@ impl Contacts {
             .copied()
             .collect();
         for ((i, j), u0) in held {
-            let (pa, pb) = (placed(i as usize), placed(j as usize));
-            let a = Pyramid {
-                points: &pa,
-                centroid: el.c[i as usize],
-            };
-            let b = Pyramid {
-                points: &pb,
-                centroid: el.c[j as usize],
-            };
-            let u = self
-                .scratch
-                .clipper
-                .pair(&a, &b, false)
-                .map_or(0.0, |r| p * r.energy);
-            self.births.hold((i, j), shifted(u, u0));
+            let u = self.pair_potential(el, i, j);
+            self.split_pairs.push(((i, j), shifted(u, u0)));
         }
-        let Some(ind) = indenter else {
-            return;
+        if let Some(ind) = indenter {
+            let held: Vec<(u32, Real)> = self
+                .births_indenter
+                .last()
+                .iter()
+                .filter(|(e, _)| is_parent(*e))
+                .copied()
+                .collect();
+            for (e, u0) in held {
+                let u = self.indenter_potential(el, ind, e);
+                self.split_indenter.push((e, shifted(u, u0)));
+            }
+        }
+    }
+
+    /// The splits [`Contacts::before_splits`] saw have happened (`changed`: each parent's index
+    /// followed by its new child's; neighbour lists already rebuilt): each parent pair's energy
+    /// goes to the pairs of the children with the partner (or the partner's children), in
+    /// proportion to their potentials ([`birth::Births::hand_over`]).
+    pub fn after_splits(
+        &mut self,
+        el: &Elements,
+        bonds: &Bonds,
+        indenter: Option<&Indenter>,
+        changed: &[usize],
+    ) {
+        let child = |e: u32| {
+            changed
+                .chunks_exact(2)
+                .find(|c| c[0] == e as usize)
+                .map(|c| c[1] as u32)
         };
+        let family = |e: u32| std::iter::once(e).chain(child(e));
+        for ((a, b), e) in std::mem::take(&mut self.split_pairs) {
+            let mut born = Vec::new();
+            for x in family(a) {
+                for y in family(b) {
+                    let key = (x.min(y), x.max(y));
+                    if self.bonded(bonds, key.0, key.1) {
+                        continue;
+                    }
+                    let u = self.pair_potential(el, key.0, key.1);
+                    if u > 0.0 {
+                        born.push((key, u));
+                    }
+                }
+            }
+            self.births.hand_over(&[(a, b)], &born, e);
+        }
+        if let Some(ind) = indenter {
+            for (a, e) in std::mem::take(&mut self.split_indenter) {
+                let born: Vec<(u32, Real)> = family(a)
+                    .map(|x| (x, self.indenter_potential(el, ind, x)))
+                    .filter(|&(_, u)| u > 0.0)
+                    .collect();
+                self.births_indenter.hand_over(&[a], &born, e);
+            }
+        }
+    }
+
+    /// Normal potential of the pair `(i, j)` at the current placement, J/m.
+    fn pair_potential(&mut self, el: &Elements, i: u32, j: u32) -> Real {
+        let (pa, pb) = (placed(el, i as usize), placed(el, j as usize));
+        let a = Pyramid {
+            points: &pa,
+            centroid: el.c[i as usize],
+        };
+        let b = Pyramid {
+            points: &pb,
+            centroid: el.c[j as usize],
+        };
+        let p = 0.25 * self.params.normal_stiffness;
+        self.scratch
+            .clipper
+            .pair(&a, &b, false)
+            .map_or(0.0, |r| p * r.energy)
+    }
+
+    /// Normal potential of element `e` against the indenter at the current placement, J/m.
+    fn indenter_potential(&mut self, el: &Elements, ind: &Indenter, e: u32) -> Real {
         let outline = ind.corners();
         let rigid = Pyramid {
             points: &outline,
             centroid: Vec2::zeros(),
         };
-        let p_ind = 0.5 * ind.stiffness;
-        let held: Vec<(u32, Real)> = self
-            .births_indenter
-            .last()
-            .iter()
-            .filter(|(e, _)| is_parent(*e))
-            .copied()
-            .collect();
-        for (e, u0) in held {
-            let pa = placed(e as usize);
-            let a = Pyramid {
-                points: &pa,
-                centroid: el.c[e as usize],
-            };
-            let u = self
-                .scratch
-                .clipper
-                .pair(&a, &rigid, true)
-                .map_or(0.0, |r| p_ind * r.energy);
-            self.births_indenter.hold(e, shifted(u, u0));
-        }
+        let pa = placed(el, e as usize);
+        let a = Pyramid {
+            points: &pa,
+            centroid: el.c[e as usize],
+        };
+        let p = 0.5 * ind.stiffness;
+        self.scratch
+            .clipper
+            .pair(&a, &rigid, true)
+            .map_or(0.0, |r| p * r.energy)
     }
 
     /// Contact energy released since the last call (pairs whose split left them less overlap
@@ -666,6 +725,11 @@ impl Contacts {
 /// The tangential-spring keys of a potential contact pair (two springs per pair, at the ends of
 /// the contact: this and the one below), in the point slot of [`history::PointKey`].
 const POTENTIAL_POINT: u32 = u32::MAX;
+
+/// The current polygon of element `i`.
+fn placed(el: &Elements, i: usize) -> Vec<Vec2> {
+    el.ref_polygon(i).iter().map(|x| el.place(i, x)).collect()
+}
 
 /// `F⁻¹` (identity for a singular F; the step reports such an element as degenerate).
 fn inverse(f: &Mat2) -> Mat2 {

@@ -136,6 +136,12 @@ impl System {
                 c.bonds_broken(breaks, &self.bonds);
             } else {
                 c.rebuild_neighbours(&self.elements, &self.bonds);
+                c.after_splits(
+                    &self.elements,
+                    &self.bonds,
+                    self.indenter.as_ref(),
+                    &self.scratch.changed,
+                );
             }
             let bonds = &self.bonds;
             let ends = breaks
