@@ -117,7 +117,7 @@ impl<K: Ord + Copy> Births<K> {
         if total <= e {
             self.released += e - total;
         }
-        self.last.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        self.last.sort_unstable_by_key(|a| a.0);
     }
 
     /// Energy released since the last call, J/m.
