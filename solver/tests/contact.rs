@@ -1,5 +1,6 @@
-//! Verification of contact: energy in an elastic impact, no force at a gap, Coulomb friction on a
-//! slope. Each test's doc comment states the claim, the reference value and the tolerance.
+//! Verification of contact: energy in an elastic impact, at a corner crossing a vertex, in a
+//! shaken pile and through breaks and splits; no force at a gap; Coulomb friction on a slope and
+//! cohesion under a load. Each test's doc comment states the claim, the reference value and the tolerance.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::contact::{ContactMethod, ContactParams};
@@ -478,4 +479,174 @@ fn a_split_hands_its_contacts_to_its_children() {
     assert!(released >= 0.0 && released < 1e-3 * reference);
     assert!(worst < 0.005, "drift {worst}");
     assert!(sys.elements().v[0].x < 0.0 && sys.elements().v[2].x < 0.0);
+}
+
+/// A pile of fragments shaken and left to ring: sixteen loose 0.25 m ice squares fill a fixed
+/// 1 m wide box (base and two walls) edge to edge, under gravity, each given a pseudo-random
+/// velocity of up to 0.5 m/s in each direction; frictionless and undamped, so they rattle
+/// against each other, the walls and the base at faces and corners. Claim: over 1e5 steps at
+/// safety factor `safety`, the balance `KE + PE + contact − W` (W: the work of gravity) stays
+/// within `bound` of the initial kinetic energy at every step.
+fn shaken_pile(method: ContactMethod, safety: Real) -> Real {
+    let mut m = join(
+        join(
+            mesh::structured_quads(vec2(-0.5, -0.5), 2.0, 0.5, 1, 1),
+            mesh::structured_quads(vec2(-0.5, 0.0), 0.5, 1.5, 1, 1),
+        ),
+        mesh::structured_quads(vec2(1.0, 0.0), 0.5, 1.5, 1, 1),
+    );
+    for k in 0..16 {
+        let corner = vec2(0.25 * (k % 4) as Real, 0.25 * (k / 4) as Real);
+        m = join(m, mesh::structured_quads(corner, 0.25, 0.25, 1, 1));
+    }
+    let params = IntegratorParams {
+        safety_factor: safety,
+        ..every_step()
+    };
+    let mut sys = System::new(&m, Elastic::default(), BondParams::default(), params);
+    for i in 0..3 {
+        sys.elements_mut().fixity[i] = FIX_X | FIX_Y;
+    }
+    sys.enable_contact(
+        ContactParams {
+            method,
+            ..frictionless(1e10)
+        },
+        None,
+    );
+    sys.gravity = vec2(0.0, -9.81);
+    // A fixed pseudo-random shake (a linear congruential sequence in [−0.5, 0.5) m/s).
+    let mut seed: u64 = 12345;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
+    };
+    for i in 3..sys.elements().len() {
+        sys.elements_mut().v[i] = vec2(next(), next());
+    }
+    let ke0: Real = (0..sys.elements().len())
+        .map(|i| sys.elements().kinetic_energy(i))
+        .sum();
+    let e = |sys: &System| {
+        let e = sys.energies();
+        e.mechanical() + e.contact - e.external_work
+    };
+    sys.step().unwrap();
+    let b0 = e(&sys);
+    let (mut worst, mut most_points): (Real, usize) = (0.0, 0);
+    for _ in 0..100_000 {
+        sys.step().unwrap();
+        worst = worst.max((e(&sys) - b0).abs() / ke0);
+        most_points = most_points.max(sys.contacts().unwrap().active_points().0);
+    }
+    eprintln!(
+        "shaken pile, {method:?}, safety {safety}: {:.2} s, up to {most_points} contacts, \
+         worst drift {worst:.2e} of the initial kinetic energy {ke0:.1} J/m",
+        sys.time()
+    );
+    assert!(
+        most_points >= 16,
+        "the fragments hardly touched: {most_points}"
+    );
+    worst
+}
+
+/// [`shaken_pile`] with the potential at safety factor 0.2: bound 0.5%.
+///
+/// The step matters, and not through stability: each contact that opens or closes is a jump of
+/// the penalty's stiffness from 0 to k (the potential, like any penalty, is only C¹ at first
+/// touch), and leapfrog's energy error over one such bounce is about ±(ωΔt)²/4 of its energy
+/// with the sign set by the phase of the step at touch (a 1-D bounce over 1000 phases: ±0.24%
+/// at ωΔt = 0.1, ±2.2% at 0.3, mean +2e-6 and +1.7e-4). A pile rattles through thousands of
+/// bounces, so the error walks. Measured for this pile: potential 1.8e-1 at the default safety
+/// 0.8, 1.2e-2 at 0.4, 4.5e-3 at 0.25, 1.4e-3 at 0.2 (over 0.38 s); the half-edge law 1.16 at 0.8. A contact law with a
+/// smooth onset (stiffness rising from zero) would remove the walk; none is built yet.
+#[test]
+fn a_shaken_pile_of_fragments_rings_without_drift() {
+    let worst = shaken_pile(ContactMethod::Potential, 0.2);
+    assert!(worst < 0.005, "drift {worst}");
+}
+
+/// Cohesion holds the stated load. A 1 m ice block rests on a fixed base under gravity (weight
+/// `W = ρ g` per metre), with contact friction φ = 20° and cohesion c = 2 kPa while in touch; a
+/// horizontal load at the middle of its bottom face (so it has no moment about the contact and
+/// the pressure stays uniform: at the centroid, the back of the block lifts off from a third of
+/// W, the contact shortens and cohesion with it) is ramped from zero to 1.3 times
+/// the Coulomb limit `c L + W tan φ` (L = 1 m, the contact length) over 4 s, with mass-
+/// proportional damping 50 /s as in the slope test. Claim: the block moves less than 1 mm while
+/// the load is under 0.98 of the limit, and starts to slide (speed past 1 mm/s) at the limit
+/// within 2%, for both normal formulations. Measured: 1.0145 of the limit for both (the onset
+/// lags the ramp, as on the slope).
+#[test]
+fn cohesion_holds_the_stated_load() {
+    use solver::boundary::PointLoad;
+    for method in METHODS {
+        let base = mesh::structured_quads(vec2(-5.0, -1.0), 10.0, 1.0, 1, 1);
+        let block = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);
+        let mut sys = System::new(
+            &join(base, block),
+            Elastic::default(),
+            BondParams::default(),
+            IntegratorParams {
+                damping: Damping::MassProportional { alpha: 50.0 },
+                ..IntegratorParams::default()
+            },
+        );
+        sys.elements_mut().fixity[0] = FIX_X | FIX_Y;
+        let (phi, cohesion): (Real, Real) = (20.0, 2000.0);
+        sys.enable_contact(
+            ContactParams {
+                friction_deg: phi,
+                cohesion,
+                separation_friction_deg: phi,
+                separation_cohesion: cohesion,
+                method,
+                ..ContactParams::default()
+            },
+            None,
+        );
+        let g = 9.81;
+        sys.gravity = vec2(0.0, -g);
+        sys.run(20_000).unwrap();
+        let weight = sys.elements().mass[1] * g;
+        let limit = cohesion * 1.0 + weight * phi.to_radians().tan();
+        sys.boundary_mut().loads.push(PointLoad {
+            element: 1,
+            arm: vec2(0.0, -0.5),
+            force: Vec2::zeros(),
+        });
+        let x0 = sys.elements().c[1].x;
+        let steps = (4.0 / sys.time_step()) as u64;
+        let mut onset = None;
+        for s in 0..steps {
+            let load = 1.3 * limit * s as Real / steps as Real;
+            let n = sys.boundary().loads.len() - 1;
+            sys.boundary_mut().loads[n].force = vec2(load, 0.0);
+            sys.step().unwrap();
+            let moved = sys.elements().c[1].x - x0;
+            if load < 0.98 * limit {
+                assert!(
+                    moved.abs() < 1e-3,
+                    "{method:?}: moved {moved} m at {:.3} of the limit",
+                    load / limit
+                );
+            }
+            if onset.is_none() && sys.elements().v[1].x > 1e-3 {
+                onset = Some(load);
+            }
+        }
+        let onset = onset.expect("block never slid");
+        eprintln!(
+            "cohesion {method:?}: slides at {onset:.1} N/m, limit c L + W tan φ = {limit:.1} N/m \
+             (ratio {:.4})",
+            onset / limit
+        );
+        assert!(
+            (onset / limit - 1.0).abs() < 0.02,
+            "{method:?}: slides at {:.4} of the limit",
+            onset / limit
+        );
+    }
 }
