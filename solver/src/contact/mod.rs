@@ -9,6 +9,8 @@
 //! * [`potential`] (the default, [`ContactMethod::Potential`]): the normal force of a pair is the
 //!   exact gradient of an energy over the overlap of the two polygons, so it cannot create energy;
 //!   two tangential springs at the ends of the contact carry friction and cohesion.
+//! * [`birth`]: with the potential, a pair born overlapping by a break or a split starts at zero
+//!   energy, and a split hands its parent's contact energy to the children.
 //! * [`detect`] ([`ContactMethod::HalfEdge`], kept to compare with): half-edge-to-face detection
 //!   between convex polygons, pure functions with their sign conventions.
 //! * [`law`]: the force law — normal penalty, incremental tangential spring, Coulomb limit with
