@@ -2,14 +2,15 @@
 //! indentation of a 15 m layer at mesh density 4 (516 elements), 20 ms, with fracture on and the
 //! collapse rule off, so a blow-up shows as divergence.
 //!
-//! The time step is `safety · 2/ω_max` with ω_max from power iteration over elements and bonds
-//! (and `1/√(1+α)` more for local damping). The boundary is at a safety factor of 1 (the estimate
+//! The time step is `safety · 2/ω_max` with ω_max from power iteration over elements and bonds,
+//! or from the contact springs' bound when that is higher (and `1/√(1+α)` more for local
+//! damping). The boundary is at a safety factor of 1 (the estimate
 //! is a lower bound of ω_max, so 1.0 itself may fail). These tests assert the boundary on each
 //! side, for every damping and for a low, the default and a very high bond penalty: 0.9 (just
 //! inside) runs to the end time, 1.5 (clearly outside) is reported `diverged` — a typed result, not
 //! a panic, and not mistaken for the paper's degenerate stop although the blow-up over-stresses
-//! elements at once. A third test marks the boundary along the contact penalty, which the step
-//! estimate does not include.
+//! elements at once. A third test runs a contact penalty a hundred times the bond penalty, which
+//! the step estimate now includes.
 
 use solver::{Damping, Scene, Simulation, Status, observer::Silent};
 
@@ -79,28 +80,39 @@ fn clearly_outside_the_critical_step_is_reported_diverged() {
     }
 }
 
-/// The contact penalty is not in the step estimate (ω_max comes from elements and bonds only), so
-/// the boundary also runs along the contact stiffness: at safety 0.9, K_n = K_s = 1e11 Pa (below
-/// the bond penalty 50 E = 1.75e11 Pa; the paper's value is 1e10) runs to the end, and 1e13 Pa is
-/// reported `diverged`. The `stability-contact` study maps the values between.
+/// A contact penalty far above the bond penalty is stable: the step estimate includes the
+/// contact stiffness, and a contact born of a broken bond starts at zero energy. At safety 0.9,
+/// undamped, K_n = K_s = 1e11 Pa (below the bond penalty 50 E = 1.75e11 Pa; the paper's value is
+/// 1e10) and 1e13 Pa both run to the end (finished, or the degenerate stop) with the energy
+/// balance within 1% (measured: both finished, 43 and 31 bonds broken, balance errors 4e-5 and
+/// 2e-6). Before the births, 1e13 Pa was `diverged` here: each broken bond's contact was born
+/// storing `K_n / p_b` ≈ 57 times the bond's energy. The
+/// `stability-contact` study maps the values between.
 #[test]
-fn contact_penalty_far_above_the_bond_penalty_diverges() {
-    for (k, stable) in [(1e11, true), (1e13, false)] {
+fn contact_penalty_far_above_the_bond_penalty_is_stable() {
+    for k in [1e11, 1e13] {
         let mut s = scene(0.9, 50.0, Damping::None);
         s.contact.normal_stiffness = k;
         s.contact.shear_stiffness = k;
-        let status = match Simulation::new(&s) {
-            Ok(mut sim) => sim.run(&mut Silent).status,
+        let out = match Simulation::new(&s) {
+            Ok(mut sim) => sim.run(&mut Silent),
             Err(e) => panic!("scene: {e}"),
         };
-        eprintln!("contact penalty {k:e} Pa at safety 0.9: {status:?}");
-        if stable {
-            assert!(
-                matches!(status, Status::Finished | Status::Degenerate),
-                "K = {k}: {status:?}"
-            );
-        } else {
-            assert_eq!(status, Status::Diverged, "K = {k}");
-        }
+        let balance = out
+            .history
+            .iter()
+            .map(|r| r.balance_error)
+            .fold(0.0, f64::max);
+        eprintln!(
+            "contact penalty {k:e} Pa at safety 0.9: {:?}, {} bonds broken, balance error {balance:.1e}",
+            out.status,
+            out.history.last().map_or(0, |r| r.bonds_broken)
+        );
+        assert!(
+            matches!(out.status, Status::Finished | Status::Degenerate),
+            "K = {k}: {:?}",
+            out.status
+        );
+        assert!(balance < 0.01, "K = {k}: balance error {balance}");
     }
 }

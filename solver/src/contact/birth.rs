@@ -33,18 +33,36 @@
 //! potential and `E − ΣU` is released, booked as fracture energy (the tangential springs keep
 //! their forces, see [`super::Contacts::before_splits`]).
 
+use super::law::PairState;
 use crate::math::Real;
 
-/// Offsets `U₀` of the pairs of one kind (element pairs, or elements against the indenter), keyed
-/// by `K` and visited in increasing key order each evaluation.
+/// What a pair carries from one evaluation to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Record<K> {
+    /// The pair.
+    pub key: K,
+    /// Its birth offset `U₀`, J/m.
+    pub u0: Real,
+    /// The forces of its two tangential springs, N/m (0 for a spring not loaded).
+    pub shear: [Real; 2],
+    /// Its state, if known here (else the contact history has it).
+    pub state: Option<PairState>,
+}
+
+/// The records of the pairs of one kind (element pairs, or elements against the indenter),
+/// keyed by `K` and visited in increasing key order each evaluation: offsets `U₀`, tangential
+/// springs and pair states of the pairs touching at the last evaluation, found by one merge
+/// instead of a hash lookup per pair.
 #[derive(Clone, Debug, Default)]
 pub struct Births<K> {
-    /// `(key, U₀)` of every pair touching at the last evaluation, sorted by key (J/m).
-    last: Vec<(K, Real)>,
+    /// Every pair touching at the last evaluation, sorted by key.
+    last: Vec<Record<K>>,
     /// The same, built by this evaluation.
-    next: Vec<(K, Real)>,
+    next: Vec<Record<K>>,
     /// Position in `last` of the merge with this evaluation's keys.
     cursor: usize,
+    /// Whether the pair of the last [`Births::energy`] call touched at the last evaluation.
+    matched: bool,
     /// Energy released so far and not yet taken ([`Births::take_released`]), J/m.
     released: Real,
 }
@@ -59,18 +77,21 @@ impl<K: Ord + Copy> Births<K> {
     /// Pair `key` (keys in increasing order within an evaluation) has potential `u` ≥ 0, J/m;
     /// `reborn`: one of its elements was just changed by a break or a split, so if it did not
     /// touch at the last evaluation it is born now. Returns its stored energy `E` (J/m) and the
-    /// factor `1 − √(U₀/U)` of its force.
+    /// factor `1 − √(U₀/U)` of its force; its record for the next evaluation starts with
+    /// unloaded springs and the state it had ([`Births::record`] sets them).
     #[inline]
     pub fn energy(&mut self, key: K, u: Real, reborn: bool) -> (Real, Real) {
         // The overlap integral can round to a tiny negative value.
         let u = u.max(0.0);
-        while self.cursor < self.last.len() && self.last[self.cursor].0 < key {
+        while self.cursor < self.last.len() && self.last[self.cursor].key < key {
             self.cursor += 1;
         }
-        let mut u0 = match self.last.get(self.cursor) {
-            Some(&(k, u0)) if k == key => u0,
-            _ if reborn => u,
-            _ => 0.0,
+        let prior = self.last.get(self.cursor).filter(|r| r.key == key);
+        self.matched = prior.is_some();
+        let (mut u0, state) = match prior {
+            Some(r) => (r.u0, r.state),
+            None if reborn => (u, None),
+            None => (0.0, None),
         };
         let out = if u0 <= 0.0 {
             (u, 1.0)
@@ -82,8 +103,33 @@ impl<K: Ord + Copy> Births<K> {
             u0 = u;
             (0.0, 0.0)
         };
-        self.next.push((key, u0));
+        self.next.push(Record {
+            key,
+            u0,
+            shear: [0.0; 2],
+            state,
+        });
         out
+    }
+
+    /// The spring forces (N/m) and the state (if known) that the pair of the last
+    /// [`Births::energy`] call had at the last evaluation.
+    #[inline]
+    pub fn prior(&self) -> ([Real; 2], Option<PairState>) {
+        match self.last.get(self.cursor) {
+            Some(r) if self.matched => (r.shear, r.state),
+            _ => ([0.0; 2], None),
+        }
+    }
+
+    /// Records the spring forces (N/m) and state of the pair of the last [`Births::energy`]
+    /// call, for the next evaluation.
+    #[inline]
+    pub fn record(&mut self, shear: [Real; 2], state: PairState) {
+        if let Some(r) = self.next.last_mut() {
+            r.shear = shear;
+            r.state = Some(state);
+        }
     }
 
     /// Ends an evaluation: its pairs become the last ones.
@@ -91,16 +137,23 @@ impl<K: Ord + Copy> Births<K> {
         std::mem::swap(&mut self.last, &mut self.next);
     }
 
-    /// The pairs touching at the last evaluation, with their `U₀`.
-    pub fn last(&self) -> &[(K, Real)] {
+    /// The pairs touching at the last evaluation.
+    pub fn last(&self) -> &[Record<K>] {
         &self.last
     }
 
     /// A split replaced the pairs `gone` (sorted) by `born`, `(key, U J/m)` at the current
     /// placement, which share energy `e` (J/m, the gone pairs' energy just before the split):
-    /// each takes the offset with its share, as if it had touched at the last evaluation.
+    /// each takes the offset with its share, as if it had touched at the last evaluation. A
+    /// born pair with the key of a gone one keeps its springs and state.
     pub fn hand_over(&mut self, gone: &[K], born: &[(K, Real)], e: Real) {
-        self.last.retain(|(k, _)| gone.binary_search(k).is_err());
+        let kept: Vec<Record<K>> = self
+            .last
+            .iter()
+            .filter(|r| gone.binary_search(&r.key).is_ok())
+            .copied()
+            .collect();
+        self.last.retain(|r| gone.binary_search(&r.key).is_err());
         let total: Real = born.iter().map(|&(_, u)| u.max(0.0)).sum();
         for &(k, u) in born {
             let u = u.max(0.0);
@@ -111,13 +164,19 @@ impl<K: Ord + Copy> Births<K> {
             } else {
                 0.0
             };
-            self.last.retain(|(q, _)| *q != k);
-            self.last.push((k, u0));
+            let old = kept.iter().find(|r| r.key == k);
+            self.last.retain(|r| r.key != k);
+            self.last.push(Record {
+                key: k,
+                u0,
+                shear: old.map_or([0.0; 2], |r| r.shear),
+                state: old.and_then(|r| r.state),
+            });
         }
         if total <= e {
             self.released += e - total;
         }
-        self.last.sort_unstable_by_key(|a| a.0);
+        self.last.sort_unstable_by_key(|r| r.key);
     }
 
     /// Energy released since the last call, J/m.

@@ -83,14 +83,32 @@ impl ContactHistory {
     /// touches, and separates for good the first step it does not), so only those are visited,
     /// not every pair that ever touched.
     pub fn end_step(&mut self, touching: &[(u32, u32)]) {
-        for p in touching {
-            self.pairs.entry(*p).or_insert(PairState::InTouch);
-        }
-        for p in &self.touching {
-            if touching.binary_search(p).is_err()
-                && let Some(s) = self.pairs.get_mut(p)
-            {
-                *s = PairState::Separated;
+        // Both lists are sorted: one merge finds the pairs that are new (their state is entered)
+        // and the ones that no longer touch (separated); a pair in both keeps its state.
+        let (mut i, mut j) = (0, 0);
+        while i < touching.len() || j < self.touching.len() {
+            match (touching.get(i), self.touching.get(j)) {
+                (Some(p), Some(q)) if p == q => {
+                    i += 1;
+                    j += 1;
+                }
+                (Some(p), Some(q)) if p > q => {
+                    if let Some(s) = self.pairs.get_mut(q) {
+                        *s = PairState::Separated;
+                    }
+                    j += 1;
+                }
+                (Some(p), _) => {
+                    self.pairs.entry(*p).or_insert(PairState::InTouch);
+                    i += 1;
+                }
+                (None, Some(q)) => {
+                    if let Some(s) = self.pairs.get_mut(q) {
+                        *s = PairState::Separated;
+                    }
+                    j += 1;
+                }
+                (None, None) => break,
             }
         }
         self.touching.clear();

@@ -44,6 +44,7 @@ use detect::{Body, Candidate, INDENTER, Shapes, bounds, faces_of, half_edge_cont
 use history::ContactHistory;
 use law::point_force;
 use potential::{Clipper, Pyramid};
+use rayon::prelude::*;
 
 /// (cohesion Pa, friction coefficient) of each pair state ([`ContactParams::strength`]).
 #[derive(Clone, Copy, Debug)]
@@ -100,6 +101,8 @@ struct Scratch {
     applied: Vec<Applied>,
     general: Vec<AppliedGeneral>,
     clipper: Clipper,
+    /// Overlap integrals of the candidate pairs, in their order.
+    integrals: Vec<Option<potential::PairIntegrals>>,
 }
 
 /// Contact state: broad phase, history, free faces and this step's results.
@@ -346,17 +349,39 @@ impl Contacts {
         let mut energy = 0.0;
         scratch.touching.clear();
         self.births.begin();
-        for &(i, j) in &self.broad.pairs {
+        // The overlap integrals of every candidate pair: pure functions of the placement, so
+        // they are computed in parallel when there are many, and used in order below (the
+        // results do not depend on the thread count).
+        let (shapes, centroid) = (&self.shapes, &el.c);
+        let integrate = |clipper: &mut Clipper, &(i, j): &(u32, u32)| {
             let (ai, bi) = (i as usize, j as usize);
             let a = Pyramid {
-                points: self.shapes.polygon(ai),
-                centroid: el.c[ai],
+                points: shapes.polygon(ai),
+                centroid: centroid[ai],
             };
             let b = Pyramid {
-                points: self.shapes.polygon(bi),
-                centroid: el.c[bi],
+                points: shapes.polygon(bi),
+                centroid: centroid[bi],
             };
-            let Some(r) = scratch.clipper.pair(&a, &b, false) else {
+            clipper.pair(&a, &b, false)
+        };
+        let pairs = &self.broad.pairs;
+        if pairs.len() >= PARALLEL_PAIRS && rayon::current_num_threads() > 1 {
+            pairs
+                .par_iter()
+                .with_min_len(PARALLEL_PAIRS / 4)
+                .map(|p| CLIPPER.with(|c| integrate(&mut c.borrow_mut(), p)))
+                .collect_into_vec(&mut scratch.integrals);
+        } else {
+            scratch.integrals.clear();
+            let clipper = &mut scratch.clipper;
+            scratch
+                .integrals
+                .extend(pairs.iter().map(|p| integrate(clipper, p)));
+        }
+        for (&(i, j), r) in self.broad.pairs.iter().zip(&scratch.integrals) {
+            let (ai, bi) = (i as usize, j as usize);
+            let Some(r) = r else {
                 continue;
             };
             let pair = (i, j);
@@ -379,7 +404,10 @@ impl Contacts {
             // friction also resists a relative rotation of the faces, as the half-edge law's
             // trapezoidal points do.
             let fn_ = f_a.norm();
-            let (cohesion, mu) = strengths.of(self.history.pair(&pair));
+            let (prior_shear, prior_state) = self.births.prior();
+            let state = prior_state.unwrap_or_else(|| self.history.pair(&pair));
+            let (cohesion, mu) = strengths.of(state);
+            let mut shear = [0.0; 2];
             let h = 0.5 * (el.size[ai] + el.size[bi]);
             let ks = self.params.shear_stiffness / h * (0.5 * r.length);
             if fn_ > 0.0 && ks > 0.0 {
@@ -394,10 +422,9 @@ impl Contacts {
                     let arm_a = inv_a * (q - el.c[ai]);
                     let arm_b = inv_b * (q - el.c[bi]);
                     let rel = el.velocity_at_arm(ai, &arm_a) - el.velocity_at_arm(bi, &arm_b);
-                    let key = (i, POTENTIAL_POINT - k as u32, j);
-                    let trial = self.history.shear(&key) - ks * rel.dot(&t) * dt;
+                    let trial = prior_shear[k] - ks * rel.dot(&t) * dt;
                     let fs = trial.clamp(-limit, limit);
-                    self.history.record_shear(key, fs);
+                    shear[k] = fs;
                     let ft = t * fs;
                     f_a += ft;
                     g_a += outer(&ft, &arm_a);
@@ -405,6 +432,7 @@ impl Contacts {
                     energy += 0.5 * fs * fs / ks;
                 }
             }
+            self.births.record(shear, state);
             apply_general(el, &mut scratch.general, i, f_a, g_a);
             apply_general(el, &mut scratch.general, j, -f_a, g_b);
         }
@@ -476,8 +504,8 @@ impl Contacts {
             .births
             .last()
             .iter()
-            .filter(|((i, j), _)| is_parent(*i) || is_parent(*j))
-            .copied()
+            .filter(|r| is_parent(r.key.0) || is_parent(r.key.1))
+            .map(|r| (r.key, r.u0))
             .collect();
         for ((i, j), u0) in held {
             let u = self.pair_potential(el, i, j);
@@ -488,8 +516,8 @@ impl Contacts {
                 .births_indenter
                 .last()
                 .iter()
-                .filter(|(e, _)| is_parent(*e))
-                .copied()
+                .filter(|r| is_parent(r.key))
+                .map(|r| (r.key, r.u0))
                 .collect();
             for (e, u0) in held {
                 let u = self.indenter_potential(el, ind, e);
@@ -724,9 +752,13 @@ impl Contacts {
     }
 }
 
-/// The tangential-spring keys of a potential contact pair (two springs per pair, at the ends of
-/// the contact: this and the one below), in the point slot of [`history::PointKey`].
-const POTENTIAL_POINT: u32 = u32::MAX;
+/// Candidate pairs from which the overlap integrals are computed in parallel.
+const PARALLEL_PAIRS: usize = 1024;
+
+thread_local! {
+    /// Clipping buffers of each rayon thread (no allocation once warm).
+    static CLIPPER: std::cell::RefCell<Clipper> = std::cell::RefCell::default();
+}
 
 /// The current polygon of element `i`.
 fn placed(el: &Elements, i: usize) -> Vec<Vec2> {

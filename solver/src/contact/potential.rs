@@ -30,9 +30,11 @@
 //! * `f_B = p ∫ (∇φ_B − ∇φ_A) dA`, with `f_A = −f_B`;
 //! * `G_B = p [∫ (∇φ_B − ∇φ_A) ⊗ (y − c_B) dA − (∫ φ_A dA) I] F_B⁻ᵀ`.
 //!
-//! The overlap is cut into the pieces where both elements' fan triangles are fixed, on which both
-//! gradients are constant and both potentials linear, so every integral is exact from the piece's
-//! area and centroid. (Munjiza's force keeps the first term only; the second, the work of the
+//! Every integrand is linear in the potentials and their gradients, so the terms of each element
+//! are integrated over the pieces of the overlap in its own fan triangles, on which its gradient
+//! is constant and its potential linear: every integral is exact from the piece's area and
+//! centroid. (Cutting the overlap by both fans at once gives the same sums with up to four
+//! times the clipping.) (Munjiza's force keeps the first term only; the second, the work of the
 //! overlap's volume change against the other element's potential, is what makes the force the
 //! gradient of U for deforming elements.)
 //!
@@ -46,7 +48,6 @@ use crate::math::{Mat2, Real, Vec2, outer, perp};
 #[derive(Clone, Debug, Default)]
 pub struct Clipper {
     a: Vec<Vec2>,
-    b: Vec<Vec2>,
     overlap: Vec<Vec2>,
     sector: Vec<Vec2>,
 }
@@ -206,14 +207,27 @@ impl Clipper {
     /// and a rigid convex polygon `b` without one (`rigid`: `φ_B = 0`, and `moment_b` is left 0).
     /// `None` if they do not overlap.
     pub fn pair(&mut self, a: &Pyramid, b: &Pyramid, rigid: bool) -> Option<PairIntegrals> {
-        // The overlap: A clipped by every edge line of B.
+        // Boxes apart: no overlap (what the clipping would find, sooner).
+        let (lo_a, hi_a) = extent(a.points);
+        let (lo_b, hi_b) = extent(b.points);
+        if hi_a.x < lo_b.x || hi_b.x < lo_a.x || hi_a.y < lo_b.y || hi_b.y < lo_a.y {
+            return None;
+        }
+        // The overlap: A clipped by every edge line of B (an edge that keeps all of it is
+        // skipped: the clip would copy it unchanged).
         self.overlap.clear();
         self.overlap.extend_from_slice(a.points);
         for k in 0..b.points.len() {
             let (v0, v1) = (b.points[k], b.points[(k + 1) % b.points.len()]);
             let e = v1 - v0;
             let n = Vec2::new(e.y, -e.x);
-            clip_half_plane(&self.overlap, n, n.dot(&v0), &mut self.a);
+            let d = n.dot(&v0);
+            match side(&self.overlap, n, d) {
+                Side::Inside => continue,
+                Side::Outside => return None,
+                Side::Across => {}
+            }
+            clip_half_plane(&self.overlap, n, d, &mut self.a);
             std::mem::swap(&mut self.overlap, &mut self.a);
             if self.overlap.is_empty() {
                 return None;
@@ -231,41 +245,59 @@ impl Clipper {
             ends,
             ..PairIntegrals::default()
         };
+        // Every integrand is linear in the two potentials, so each is integrated over the pieces
+        // of the overlap in its own element's fan wedges (where its gradient is constant and the
+        // potential linear): φ_A and ∇φ_A over A's wedges, φ_B and ∇φ_B over B's.
         let (ca, cb) = (a.centroid, b.centroid);
         for j in 0..a.points.len() {
             clip_wedge(&self.overlap, &a.wedge(j), &mut self.a, &mut self.sector);
             if self.sector.is_empty() {
                 continue;
             }
+            let (s, q) = area_centroid(&self.sector);
+            if s <= 0.0 {
+                continue;
+            }
             let (na, ha) = a.edge(j);
-            let grad_a = -na / ha;
-            let sectors_b = if rigid { 1 } else { b.points.len() };
-            for k in 0..sectors_b {
-                let (piece, grad_b, hb) = if rigid {
-                    (&self.sector, Vec2::zeros(), None)
-                } else {
-                    clip_wedge(&self.sector, &b.wedge(k), &mut self.a, &mut self.b);
-                    if self.b.is_empty() {
-                        continue;
-                    }
-                    let (nb, hb) = b.edge(k);
-                    (&self.b, -nb / hb, Some((nb, hb)))
-                };
-                let (s, q) = area_centroid(piece);
+            let phi_a = s * (1.0 - na.dot(&(q - ca)) / ha);
+            let g = -na / ha * s;
+            out.energy += phi_a;
+            out.force_b -= g;
+            out.moment_a += outer(&g, &(q - ca));
+            out.moment_b -= outer(&g, &(q - cb)) + Mat2::identity() * phi_a;
+        }
+        if !rigid {
+            for k in 0..b.points.len() {
+                clip_wedge(&self.overlap, &b.wedge(k), &mut self.a, &mut self.sector);
+                if self.sector.is_empty() {
+                    continue;
+                }
+                let (s, q) = area_centroid(&self.sector);
                 if s <= 0.0 {
                     continue;
                 }
-                let phi_a = s * (1.0 - na.dot(&(q - ca)) / ha);
-                let phi_b = hb.map_or(0.0, |(nb, hb)| s * (1.0 - nb.dot(&(q - cb)) / hb));
-                let g = (grad_b - grad_a) * s;
-                out.energy += phi_a + phi_b;
+                let (nb, hb) = b.edge(k);
+                let phi_b = s * (1.0 - nb.dot(&(q - cb)) / hb);
+                let g = -nb / hb * s;
+                out.energy += phi_b;
                 out.force_b += g;
                 out.moment_a -= outer(&g, &(q - ca)) + Mat2::identity() * phi_b;
-                out.moment_b += outer(&g, &(q - cb)) - Mat2::identity() * phi_a;
+                out.moment_b += outer(&g, &(q - cb));
             }
         }
         Some(out)
     }
+}
+
+/// Lower-left and upper-right corners of the points' bounding box.
+#[inline]
+fn extent(p: &[Vec2]) -> (Vec2, Vec2) {
+    let (mut lo, mut hi) = (p[0], p[0]);
+    for v in &p[1..] {
+        lo = lo.inf(v);
+        hi = hi.sup(v);
+    }
+    (lo, hi)
 }
 
 /// Longest vertex-to-vertex distance of a small polygon, m.
