@@ -207,6 +207,10 @@ impl Clipper {
     /// and a rigid convex polygon `b` without one (`rigid`: `φ_B = 0`, and `moment_b` is left 0).
     /// `None` if they do not overlap.
     pub fn pair(&mut self, a: &Pyramid, b: &Pyramid, rigid: bool) -> Option<PairIntegrals> {
+        // An element without a free edge has no placed polygon.
+        if a.points.is_empty() || b.points.is_empty() {
+            return None;
+        }
         // Boxes apart: no overlap (what the clipping would find, sooner).
         let (lo_a, hi_a) = extent(a.points);
         let (lo_b, hi_b) = extent(b.points);
@@ -431,6 +435,30 @@ mod tests {
     /// `½ L d² (1/h_A + 1/h_B)` (over p) plus the corners of the strip: for two unit squares
     /// (h = ½) `φ = 2 min(x, 1 − x, s)` at depth s, so `U = 2d² − 4d³/3` and the force on B is
     /// `4d − 4d²`, to 1e-12 relative.
+    /// An element without a free edge is placed with no vertices (`Shapes`): a pair with it has
+    /// no overlap, whichever side it is on, and with the indenter too.
+    #[test]
+    fn an_unplaced_element_overlaps_nothing() {
+        let square = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        let placed = Pyramid {
+            points: &square,
+            centroid: Vec2::new(0.5, 0.5),
+        };
+        let unplaced = Pyramid {
+            points: &[],
+            centroid: Vec2::new(0.5, 0.5),
+        };
+        let mut c = Clipper::default();
+        assert!(c.pair(&placed, &unplaced, false).is_none());
+        assert!(c.pair(&unplaced, &placed, false).is_none());
+        assert!(c.pair(&unplaced, &placed, true).is_none());
+    }
+
     #[test]
     fn flat_contact_energy() {
         let d = 0.01;
