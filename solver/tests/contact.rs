@@ -253,7 +253,10 @@ fn block_on_slope_slides_at_friction_angle() {
     }
 }
 
-fn block_on_slope(method: ContactMethod) {
+/// A 1 m ice block (element 1) on a fixed 10 m base (element 0), contact friction `phi_deg` and
+/// cohesion `cohesion` Pa in either pair state, mass-proportional damping 50 /s, settled for
+/// 20,000 steps under vertical gravity g.
+fn settled_block(method: ContactMethod, phi_deg: Real, cohesion: Real) -> System {
     let base = mesh::structured_quads(vec2(-5.0, -1.0), 10.0, 1.0, 1, 1);
     let block = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);
     let mut sys = System::new(
@@ -266,22 +269,29 @@ fn block_on_slope(method: ContactMethod) {
         },
     );
     sys.elements_mut().fixity[0] = FIX_X | FIX_Y;
-    let phi: Real = 30.0;
     sys.enable_contact(
         ContactParams {
-            friction_deg: phi,
-            cohesion: 0.0,
-            separation_friction_deg: phi,
-            separation_cohesion: 0.0,
+            friction_deg: phi_deg,
+            cohesion,
+            separation_friction_deg: phi_deg,
+            separation_cohesion: cohesion,
             method,
             ..ContactParams::default()
         },
         None,
     );
-    let g = 9.81;
-    // Settle under vertical gravity.
-    sys.gravity = vec2(0.0, -g);
+    sys.gravity = vec2(0.0, -G);
     sys.run(20_000).unwrap();
+    sys
+}
+
+/// Gravity, m/s².
+const G: Real = 9.81;
+
+fn block_on_slope(method: ContactMethod) {
+    let phi: Real = 30.0;
+    let mut sys = settled_block(method, phi, 0.0);
+    let g = G;
     let x0 = sys.elements().c[1].x;
     let dt = sys.time_step();
     let ramp_time = 4.0;
@@ -583,33 +593,9 @@ fn a_shaken_pile_of_fragments_rings_without_drift() {
 fn cohesion_holds_the_stated_load() {
     use solver::boundary::PointLoad;
     for method in METHODS {
-        let base = mesh::structured_quads(vec2(-5.0, -1.0), 10.0, 1.0, 1, 1);
-        let block = mesh::structured_quads(vec2(0.0, 0.0), 1.0, 1.0, 1, 1);
-        let mut sys = System::new(
-            &join(base, block),
-            Elastic::default(),
-            BondParams::default(),
-            IntegratorParams {
-                damping: Damping::MassProportional { alpha: 50.0 },
-                ..IntegratorParams::default()
-            },
-        );
-        sys.elements_mut().fixity[0] = FIX_X | FIX_Y;
         let (phi, cohesion): (Real, Real) = (20.0, 2000.0);
-        sys.enable_contact(
-            ContactParams {
-                friction_deg: phi,
-                cohesion,
-                separation_friction_deg: phi,
-                separation_cohesion: cohesion,
-                method,
-                ..ContactParams::default()
-            },
-            None,
-        );
-        let g = 9.81;
-        sys.gravity = vec2(0.0, -g);
-        sys.run(20_000).unwrap();
+        let mut sys = settled_block(method, phi, cohesion);
+        let g = G;
         let weight = sys.elements().mass[1] * g;
         let limit = cohesion * 1.0 + weight * phi.to_radians().tan();
         sys.boundary_mut().loads.push(PointLoad {

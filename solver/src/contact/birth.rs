@@ -142,18 +142,13 @@ impl<K: Ord + Copy> Births<K> {
         &self.last
     }
 
-    /// A split replaced the pairs `gone` (sorted) by `born`, `(key, U J/m)` at the current
-    /// placement, which share energy `e` (J/m, the gone pairs' energy just before the split):
-    /// each takes the offset with its share, as if it had touched at the last evaluation. A
-    /// born pair with the key of a gone one keeps its springs and state.
-    pub fn hand_over(&mut self, gone: &[K], born: &[(K, Real)], e: Real) {
-        let kept: Vec<Record<K>> = self
-            .last
-            .iter()
-            .filter(|r| gone.binary_search(&r.key).is_ok())
-            .copied()
-            .collect();
-        self.last.retain(|r| gone.binary_search(&r.key).is_err());
+    /// A split replaced the pair `gone` by `born`, `(key, U J/m)` at the current placement,
+    /// which share energy `e` (J/m, the gone pair's energy just before the split): each takes
+    /// the offset with its share, as if it had touched at the last evaluation. A born pair with
+    /// the gone one's key keeps its springs and state.
+    pub fn hand_over(&mut self, gone: K, born: &[(K, Real)], e: Real) {
+        let kept = self.last.iter().find(|r| r.key == gone).copied();
+        self.last.retain(|r| r.key != gone);
         let total: Real = born.iter().map(|&(_, u)| u.max(0.0)).sum();
         for &(k, u) in born {
             let u = u.max(0.0);
@@ -164,7 +159,7 @@ impl<K: Ord + Copy> Births<K> {
             } else {
                 0.0
             };
-            let old = kept.iter().find(|r| r.key == k);
+            let old = kept.filter(|r| r.key == k);
             self.last.retain(|r| r.key != k);
             self.last.push(Record {
                 key: k,
@@ -236,7 +231,7 @@ mod tests {
             b.begin();
             b.energy(5, 3.0, true);
             b.end();
-            b.hand_over(&[5], &[(5, 8.0), (9, 10.0)], e);
+            b.hand_over(5, &[(5, 8.0), (9, 10.0)], e);
             b.begin();
             let total = b.energy(5, 8.0, false).0 + b.energy(9, 10.0, false).0;
             b.end();

@@ -558,7 +558,7 @@ impl Contacts {
                     }
                 }
             }
-            self.births.hand_over(&[(a, b)], &born, e);
+            self.births.hand_over((a, b), &born, e);
         }
         if let Some(ind) = indenter {
             for (a, e) in std::mem::take(&mut self.split_indenter) {
@@ -566,7 +566,7 @@ impl Contacts {
                     .map(|x| (x, self.indenter_potential(el, ind, x)))
                     .filter(|&(_, u)| u > 0.0)
                     .collect();
-                self.births_indenter.hand_over(&[a], &born, e);
+                self.births_indenter.hand_over(a, &born, e);
             }
         }
     }

@@ -304,7 +304,6 @@ fn extent(p: &[Vec2]) -> (Vec2, Vec2) {
     (lo, hi)
 }
 
-/// Longest vertex-to-vertex distance of a small polygon, m.
 /// Longest vertex-to-vertex distance of a small polygon (m), and the two vertices.
 fn diameter(p: &[Vec2]) -> (Real, [Vec2; 2]) {
     let mut best = (0.0, [p[0], p[0]]);
@@ -431,10 +430,6 @@ mod tests {
         }
     }
 
-    /// A flat face pressed a depth d into another over a length L stores
-    /// `½ L d² (1/h_A + 1/h_B)` (over p) plus the corners of the strip: for two unit squares
-    /// (h = ½) `φ = 2 min(x, 1 − x, s)` at depth s, so `U = 2d² − 4d³/3` and the force on B is
-    /// `4d − 4d²`, to 1e-12 relative.
     /// An element without a free edge is placed with no vertices (`Shapes`): a pair with it has
     /// no overlap, whichever side it is on, and with the indenter too.
     #[test]
@@ -459,6 +454,10 @@ mod tests {
         assert!(c.pair(&unplaced, &placed, true).is_none());
     }
 
+    /// A flat face pressed a depth d into another over a length L stores
+    /// `½ L d² (1/h_A + 1/h_B)` (over p) plus the corners of the strip: for two unit squares
+    /// (h = ½) `φ = 2 min(x, 1 − x, s)` at depth s, so `U = 2d² − 4d³/3` and the force on B is
+    /// `4d − 4d²`, to 1e-12 relative.
     #[test]
     fn flat_contact_energy() {
         let d = 0.01;
