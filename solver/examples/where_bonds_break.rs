@@ -3,8 +3,10 @@
 //! of its smaller element, strength factor s, distance from the indenter edge, depth, limits), and
 //! then how many broke at each element size. Shows whether failure starts in the fine zone (where
 //! the size effect acts) or outside it.
-//! `cargo run --release -p indent-solver --example where_bonds_break -- WIDTH RATE [N]`
-use solver::{BondState, Scene, Simulation};
+//! `cargo run --release -p indent-solver --example where_bonds_break -- WIDTH RATE [N] [mixed]`
+//! (`mixed`: on mixed cells with jitter 0.2 and the logarithmic strain, as `size-effect` and
+//! `calibration` run).
+use solver::{BondState, Cells, Scene, Simulation, StrainMeasure};
 
 fn main() {
     let arg = |i: usize, d: f64| {
@@ -15,6 +17,11 @@ fn main() {
     };
     let (width, rate, n) = (arg(1, 1.0), arg(2, 10.0), arg(3, 20.0) as usize);
     let mut scene = Scene::paper(width);
+    if std::env::args().nth(4).as_deref() == Some("mixed") {
+        scene.mesh.cells = Cells::Mixed;
+        scene.mesh.jitter = 0.2;
+        scene.numerics.strain = StrainMeasure::Log;
+    }
     scene.strength.curve = solver::strength::SizeStrength::Exponential {
         l0: 0.32,
         rate,
