@@ -291,7 +291,6 @@ const G: Real = 9.81;
 fn block_on_slope(method: ContactMethod) {
     let phi: Real = 30.0;
     let mut sys = settled_block(method, phi, 0.0);
-    let g = G;
     let x0 = sys.elements().c[1].x;
     let dt = sys.time_step();
     let ramp_time = 4.0;
@@ -301,7 +300,7 @@ fn block_on_slope(method: ContactMethod) {
     let mut onset = None;
     for s in 0..steps {
         let theta = theta_max * s as Real / steps as Real;
-        sys.gravity = vec2(g * theta.sin(), -g * theta.cos());
+        sys.gravity = vec2(G * theta.sin(), -G * theta.cos());
         sys.step().unwrap();
         let moved = sys.elements().c[1].x - x0;
         if theta.tan() < 0.98 * mu {
@@ -595,8 +594,7 @@ fn cohesion_holds_the_stated_load() {
     for method in METHODS {
         let (phi, cohesion): (Real, Real) = (20.0, 2000.0);
         let mut sys = settled_block(method, phi, cohesion);
-        let g = G;
-        let weight = sys.elements().mass[1] * g;
+        let weight = sys.elements().mass[1] * G;
         let limit = cohesion * 1.0 + weight * phi.to_radians().tan();
         sys.boundary_mut().loads.push(PointLoad {
             element: 1,

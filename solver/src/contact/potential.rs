@@ -204,8 +204,8 @@ pub struct PairIntegrals {
 
 impl Clipper {
     /// The overlap integrals of elements `a` and `b` (both with potentials), or of element `a`
-    /// and a rigid convex polygon `b` without one (`rigid`: `φ_B = 0`, and `moment_b` is left 0).
-    /// `None` if they do not overlap.
+    /// and a rigid convex polygon `b` without one (`rigid`: `φ_B = 0`; `moment_b` is then of no
+    /// use). `None` if they do not overlap.
     pub fn pair(&mut self, a: &Pyramid, b: &Pyramid, rigid: bool) -> Option<PairIntegrals> {
         // An element without a free edge has no placed polygon.
         if a.points.is_empty() || b.points.is_empty() {
