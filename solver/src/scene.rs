@@ -312,6 +312,14 @@ impl Scene {
             .curve
             .validate()
             .map_err(|e| e.within("strength.curve"))?;
+        if self.strength.measure == crate::strength::SizeMeasure::Neighbourhood {
+            check(
+                "failure.averaging_length",
+                self.failure.averaging_length,
+                |v| v > 0.0,
+                "a positive length in m when strength.measure = \"neighbourhood\"",
+            )?;
+        }
         check(
             "bond.penalty_factor",
             self.bond.penalty_factor,

@@ -145,6 +145,11 @@ pub enum SizeMeasure {
     Element,
     /// `sqrt` of the area of the fragment (connected cluster of intact bonds) containing it.
     Fragment,
+    /// `sqrt` of the area of the element's averaging neighbourhood (needs
+    /// `failure.averaging_length > 0`; see [`crate::fracture::averaging`]): a fixed volume in a
+    /// resolved continuum, the element where elements are larger than the averaging length, the
+    /// whole piece for a smaller fragment.
+    Neighbourhood,
 }
 
 /// The size effect of a scene.

@@ -179,6 +179,16 @@ fn split_conserves_mass_momentum_and_topology() {
 /// a moment about the bond. Loads are ramped slowly under damping (quasi-static). Returns the
 /// applied (normal, shear) traction at the step the bond broke.
 fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real, Real) {
+    break_specimen_with(normal, shear_ramp, mesh_line, 0.0)
+}
+
+/// [`break_specimen`] with failure checked on stress averaged over `averaging_length` m.
+fn break_specimen_with(
+    normal: Real,
+    shear_ramp: bool,
+    mesh_line: MeshLine,
+    averaging_length: Real,
+) -> (Real, Real) {
     let m = mesh::structured_quads(Vec2::zeros(), 1.0, 0.4, 1, 2);
     let integ = IntegratorParams {
         damping: Damping::MassProportional { alpha: 2000.0 },
@@ -194,6 +204,7 @@ fn break_specimen(normal: Real, shear_ramp: bool, mesh_line: MeshLine) -> (Real,
     let params = FailureParams {
         splits: false,
         mesh_line,
+        averaging_length,
         ..FailureParams::default()
     };
     sys.enable_failure(params, ICE, no_size_effect());
@@ -298,5 +309,90 @@ fn bond_breaks_at_the_mohr_coulomb_line_without_cut_off() {
     assert!((tn / apex - 1.0).abs() < 0.01, "broke at {tn}, apex {apex}");
     for sn in [1.0e6, -1.0e6] {
         assert_shear_break_at_coulomb_line(sn, mc);
+    }
+}
+
+/// Averaged-stress checks (`failure.averaging_length`), tension: with the average over 2 m (both
+/// elements of the specimen, whose stresses are the applied traction in a uniform bar) the bond
+/// breaks when the applied normal traction reaches T = 0.5 MPa, within 1%, as the point check does.
+#[test]
+fn averaged_check_breaks_a_bond_at_the_tensile_strength() {
+    let (tn, _) = break_specimen_with(0.0, false, MeshLine::CutOff, 2.0);
+    eprintln!(
+        "averaged, tension: broke at {:.4} MPa (T = 0.5 MPa)",
+        tn / 1e6
+    );
+    assert!((tn / ICE.tension - 1.0).abs() < 0.01, "broke at {tn}");
+}
+
+/// A 1 m × 1 m block of 4 × 4 squares on a roller, loaded by equal downward forces at the top
+/// mid-points of its top row, ramped slowly under damping (uniaxial compression); bonds are
+/// checked too. Returns the applied pressure at the step of the first split, Pa.
+fn first_split_in_compression(averaging_length: Real) -> Real {
+    let m = mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 4, 4);
+    let integ = IntegratorParams {
+        damping: Damping::MassProportional { alpha: 2000.0 },
+        ..IntegratorParams::default()
+    };
+    let mut sys = System::new(&m, Elastic::default(), BondParams::default(), integ);
+    sys.support(
+        |e| e.p0.y == 0.0 && e.p1.y == 0.0,
+        solver::Support::Roller {
+            normal: vec2(0.0, 1.0),
+        },
+    );
+    let params = FailureParams {
+        averaging_length,
+        ..FailureParams::default()
+    };
+    sys.enable_failure(params, ICE, no_size_effect());
+    let top: Vec<usize> = (0..sys.elements().len())
+        .filter(|&i| sys.elements().ref_centroid[i].y > 0.75)
+        .collect();
+    for &e in &top {
+        let c = sys.elements().ref_centroid[e];
+        sys.boundary_mut().loads.push(PointLoad {
+            element: e as u32,
+            arm: vec2(c.x, 1.0) - c,
+            force: vec2(0.0, 0.0),
+        });
+    }
+    let n = sys.elements().len();
+    let dt = sys.time_step();
+    let (ramp, target) = (0.2, 2.0 * ICE.ucs());
+    let mut step = 0u64;
+    loop {
+        let p = target * (step as Real * dt / ramp);
+        for l in &mut sys.boundary_mut().loads {
+            l.force = vec2(0.0, -p * 0.25);
+        }
+        sys.step().unwrap();
+        if sys.elements().len() > n {
+            assert_eq!(sys.failure().unwrap().counts.bonds_broken, 0);
+            return p;
+        }
+        step += 1;
+        assert!(p < target, "never split");
+    }
+}
+
+/// Averaged-stress checks, centroid failure in shear: under uniaxial compression a block first
+/// splits when the applied pressure reaches the unconfined strength S = 2c cos φ/(1 − sin φ) =
+/// 5.196 MPa (eq. 2 with σ3 = 0), within 1%, with the average over 0.6 m (most of the block) as
+/// with the point check (both 0.2% above it: the lag of the 0.2 s ramp, a quarter of a 0.05 s
+/// ramp's); no bond breaks first (its normal tractions are compressive or zero).
+#[test]
+fn averaged_check_splits_at_the_unconfined_strength() {
+    for length in [0.0, 0.6] {
+        let p = first_split_in_compression(length);
+        eprintln!(
+            "averaging length {length} m: first split at {:.4} MPa (S = {:.4} MPa)",
+            p / 1e6,
+            ICE.ucs() / 1e6
+        );
+        assert!(
+            (p / ICE.ucs() - 1.0).abs() < 0.01,
+            "ℓ = {length}: split at {p}"
+        );
     }
 }

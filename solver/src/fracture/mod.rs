@@ -26,9 +26,11 @@
 //! * this module: the failure model a system carries (controls, strengths, counts) and the
 //!   application of one step's failures.
 
+pub mod averaging;
 pub mod criteria;
 pub mod topology;
 
+pub use averaging::Averaging;
 pub use criteria::{MeshLine, PeakStrengths, SplitLimits, SplitMode, split_check};
 pub use topology::{SplitGuards, Topology, fragment_sizes, fragments};
 
@@ -58,6 +60,11 @@ pub struct FailureParams {
     pub stop_at_minimum: bool,
     /// The mesh-line (bond) criterion: the paper's eq. 1 alone, or with a tension cut-off at T.
     pub mesh_line: MeshLine,
+    /// Check failure on stress averaged over this length, m; 0 checks each bond at its Gauss
+    /// points and each element on its own stress, as the paper does (default: 0). See
+    /// [`averaging`]: next to the punch corner a point check sees the singular stress, so its
+    /// onset falls as the mesh is refined; an average over a fixed length does not.
+    pub averaging_length: Real,
 }
 
 impl Default for FailureParams {
@@ -70,6 +77,7 @@ impl Default for FailureParams {
             min_angle_deg: 10.0,
             stop_at_minimum: true,
             mesh_line: MeshLine::CutOff,
+            averaging_length: 0.0,
         }
     }
 }
@@ -94,6 +102,12 @@ impl FailureParams {
             self.min_angle_deg,
             |v| (0.0..60.0).contains(&v),
             "an angle in [0, 60) degrees",
+        )?;
+        check(
+            "averaging_length",
+            self.averaging_length,
+            |v| v >= 0.0,
+            "a length ≥ 0 m (0: point checks)",
         )
     }
 }
@@ -113,6 +127,9 @@ pub struct Failure {
     pub guards: SplitGuards,
     /// Running counts.
     pub counts: FractureCounts,
+    /// The averaged-stress checks, when `averaging_length > 0` (built by
+    /// [`Failure::assign_limits`]).
+    pub averaging: Option<Averaging>,
 }
 
 /// Counts of fracture events.
@@ -163,6 +180,7 @@ impl Failure {
                 min_angle_rad: params.min_angle_deg.to_radians(),
             },
             counts: FractureCounts::default(),
+            averaging: None,
         }
     }
 
@@ -173,12 +191,23 @@ impl Failure {
     }
 
     /// Recomputes every element's size factor s(L) and every bond's limits from the current
-    /// geometry (and fragments, for the fragment size measure).
-    pub fn assign_limits(&self, elements: &mut Elements, bonds: &mut Bonds) {
+    /// geometry (and fragments, for the fragment size measure), and rebuilds the averaging
+    /// neighbourhoods (when failure is checked on averaged stress).
+    pub fn assign_limits(&mut self, elements: &mut Elements, bonds: &mut Bonds) {
         let n = elements.len();
-        let lengths: Vec<Real> = match self.size_effect.measure {
-            SizeMeasure::Element => elements.size.clone(),
-            SizeMeasure::Fragment => {
+        let length = self.params.averaging_length;
+        if length > 0.0 {
+            match self.averaging.as_mut() {
+                Some(a) => a.rebuild(elements, bonds),
+                None => self.averaging = Some(Averaging::new(length, elements, bonds)),
+            }
+        }
+        let lengths: Vec<Real> = match (self.size_effect.measure, &self.averaging) {
+            (SizeMeasure::Neighbourhood, Some(a)) => a.sizes().to_vec(),
+            // Without averaging (a scene refuses this; a bare system falls back) the
+            // neighbourhood is the element.
+            (SizeMeasure::Element | SizeMeasure::Neighbourhood, _) => elements.size.clone(),
+            (SizeMeasure::Fragment, _) => {
                 let (id, count) = fragments(n, bonds);
                 let mut area = vec![0.0; count];
                 for i in 0..n {

@@ -90,8 +90,11 @@ impl System {
             Pass::Evaluate => (None, true, None),
             Pass::Stiffness => (None, false, None),
         };
-        let check_bonds = failure.is_some_and(|f| f.params.bonds);
-        let split_limits = failure.filter(|f| f.params.splits).map(|f| &f.split_limits);
+        // Point checks in the bond and element stages, unless failure is checked on averaged
+        // stress (after the element stage, below).
+        let point = failure.filter(|f| f.averaging.is_none());
+        let check_bonds = point.is_some_and(|f| f.params.bonds);
+        let split_limits = point.filter(|f| f.params.splits).map(|f| &f.split_limits);
 
         let mut t_bonds = t0;
 
@@ -157,6 +160,22 @@ impl System {
                 stage.run::<_, false>(el, law, splits)
             }
         };
+        // 5. Failure on averaged stress: the stresses and rotations the element stage stored are
+        //    those of x_n (the stage integrates each element after its stress).
+        if dt.is_some()
+            && let Some(f) = self.failure.as_mut()
+            && let Some(avg) = f.averaging.as_mut()
+        {
+            let limits = f.params.splits.then_some(&f.split_limits);
+            avg.check(
+                &self.elements,
+                &self.bonds,
+                f.params.bonds,
+                limits,
+                &mut self.scratch.breaks,
+                &mut self.scratch.splits,
+            );
+        }
         out.elements = sums.energy;
         out.plastic = sums.dissipation;
         out.degenerate = sums.degenerate;

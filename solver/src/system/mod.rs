@@ -149,7 +149,7 @@ impl System {
         peak: PeakStrengths,
         size_effect: SizeEffect,
     ) {
-        let failure = Failure::new(params, peak, size_effect, &self.elements);
+        let mut failure = Failure::new(params, peak, size_effect, &self.elements);
         failure.configure_bonds(&mut self.bonds);
         failure.assign_limits(&mut self.elements, &mut self.bonds);
         self.failure = Some(failure);
