@@ -6,22 +6,33 @@
 //! over a material length ℓ bounds what a check can see (`∝ ℓ^-½` once `h < ℓ`), the usual
 //! nonlocal regularisation of a strength criterion:
 //!
-//! * the **neighbourhood** `N(i)` of element `i`: the elements reachable from it through intact
-//!   bonds whose reference centroids lie within ℓ of its own (a crack or a free face bounds it, so
-//!   no average reaches across a broken bond; a fragment smaller than ℓ averages over itself);
-//! * the **averaged stress** `σ̄ᵢ = Σ wⱼ σⱼ / Σ wⱼ` over `N(i)`, in the global frame (`σⱼ = Rⱼ σ̂ⱼ
-//!   Rⱼᵀ` from the corotated stress), with `wⱼ = Aⱼ (1 − r²/ℓ²)²`, r the distance of the
-//!   reference centroids;
+//! * the **neighbourhood** `N(i)` of element `i`: the material within ℓ of it that intact bonds
+//!   join to it (a crack or a free face bounds it, so no average reaches across a broken bond; a
+//!   fragment smaller than ℓ averages over itself), as patches (below);
+//! * the **averaged stress** `σ̄ᵢ = Σ w_P σ_P / Σ w_P` over the patches P of `N(i)`, in the global
+//!   frame (`σⱼ = Rⱼ σ̂ⱼ Rⱼᵀ` from each element's corotated stress, `σ_P` their area mean), with
+//!   `w_P = A_P (1 − r²/ℓ²)²`, r the distance of the reference centroids;
 //! * an element splits when `σ̄ᵢ` meets the centroid criteria, along their planes;
 //! * a bond breaks when the traction `t = σ̄ n` of the mean `½(σ̄_a + σ̄_b)` of its elements on its
 //!   current normal `n = R_a n₀` meets the mesh-line criterion;
 //! * with `strength.measure = "neighbourhood"` the size the strength curve sees is
-//!   `L = sqrt(Σ Aⱼ)` over `N(i)`: a fixed volume in a resolved continuum (about `sqrt(π) ℓ`
+//!   `L = sqrt(Σ A_P)` over `N(i)`: a fixed volume in a resolved continuum (about `sqrt(π) ℓ`
 //!   inside, `sqrt(π/2) ℓ` at a free face), the element itself where elements are larger than ℓ,
 //!   and the whole piece for a fragment smaller than ℓ. Then neither the stress a check sees nor
 //!   the strength it is compared with depends on the element size once `h < ℓ`.
 //!
-//! Neighbourhoods are rebuilt whenever the topology changes (a bond breaks or an element splits).
+//! **Patches.** Averaging element by element costs the number of elements within ℓ per element
+//! (over a thousand for the 0.01 m triangles under the 0.2 m punch at ℓ = 0.1 m: 13× the step).
+//! So the average is taken over patches: the elements whose reference centroids fall in one
+//! square bin of side ℓ/2 and that intact bonds join (a crack through a bin makes two patches).
+//! A patch carries its area, its area-weighted reference centroid and, each check, its area-mean
+//! stress; `N(i)` is the set of patches reachable from element i's own through patches joined by
+//! intact bonds whose centroids lie within ℓ of element i's, and r is measured to the patch
+//! centroid. About a dozen patches per element, whatever the mesh; where elements are larger than
+//! a bin, each is its own patch and the average is over elements as above.
+//!
+//! Patches and neighbourhoods are rebuilt whenever the topology changes (a bond breaks or an
+//! element splits).
 
 use crate::bond::{BondState, Bonds};
 use crate::element::{Elements, rot};
@@ -35,16 +46,33 @@ use crate::math::{Mat2, Real, Vec2};
 pub struct Averaging {
     /// The averaging length ℓ, m.
     pub length: Real,
-    /// `start[i]..start[i + 1]` indexes element i's neighbours in `members` and `weights`.
+    /// The patch of each element.
+    patch_of: Vec<u32>,
+    /// Area of each patch, m².
+    patch_area: Vec<Real>,
+    /// Area-weighted reference centroid of each patch, m.
+    patch_centroid: Vec<Vec2>,
+    /// `start[i]..start[i + 1]` indexes element i's patches in `members` and `weights`.
     start: Vec<u32>,
-    /// Neighbour indices (each element's own first).
+    /// Patch indices (each element's own patch first).
     members: Vec<u32>,
     /// Normalised weights (sum 1 over each neighbourhood).
     weights: Vec<Real>,
-    /// `sqrt(Σ Aⱼ)` over each neighbourhood, m.
+    /// `sqrt(Σ A_P)` over each neighbourhood, m.
     size: Vec<Real>,
+    /// Area-mean stress of each patch at the last check, global frame, Pa.
+    patch_stress: Vec<Mat2>,
     /// Averaged stresses of the last check, global frame, Pa.
     averaged: Vec<Mat2>,
+}
+
+/// Union–find root with path halving.
+fn find(p: &mut [u32], mut x: u32) -> u32 {
+    while p[x as usize] != x {
+        p[x as usize] = p[p[x as usize] as usize];
+        x = p[x as usize];
+    }
+    x
 }
 
 impl Averaging {
@@ -58,101 +86,151 @@ impl Averaging {
         a
     }
 
-    /// Rebuilds every neighbourhood from the current elements and intact bonds.
+    /// Rebuilds the patches and every neighbourhood from the current elements and intact bonds.
     pub fn rebuild(&mut self, el: &Elements, bonds: &Bonds) {
         let n = el.len();
-        // Adjacency through intact bonds (CSR), in bond order.
-        let mut degree = vec![0u32; n + 1];
+        let bin = 0.5 * self.length;
+        let cell = |x: Vec2| ((x.x / bin).floor() as i64, (x.y / bin).floor() as i64);
+        // Patches: elements of one bin joined by intact bonds.
+        let mut parent: Vec<u32> = (0..n as u32).collect();
         for k in 0..bonds.len() {
-            if bonds.state[k] == BondState::Intact {
-                degree[bonds.a[k] as usize] += 1;
-                degree[bonds.b[k] as usize] += 1;
+            let (a, b) = (bonds.a[k], bonds.b[k]);
+            if bonds.state[k] == BondState::Intact
+                && cell(el.ref_centroid[a as usize]) == cell(el.ref_centroid[b as usize])
+            {
+                let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+                if ra != rb {
+                    parent[ra.max(rb) as usize] = ra.min(rb);
+                }
             }
         }
-        let mut adj_start = vec![0u32; n + 1];
+        let mut id = vec![u32::MAX; n];
+        self.patch_of.clear();
+        self.patch_area.clear();
+        self.patch_centroid.clear();
         for i in 0..n {
-            adj_start[i + 1] = adj_start[i] + degree[i];
+            let r = find(&mut parent, i as u32) as usize;
+            if id[r] == u32::MAX {
+                id[r] = self.patch_area.len() as u32;
+                self.patch_area.push(0.0);
+                self.patch_centroid.push(Vec2::zeros());
+            }
+            let p = id[r] as usize;
+            self.patch_of.push(p as u32);
+            self.patch_area[p] += el.area[i];
+            self.patch_centroid[p] += el.ref_centroid[i] * el.area[i];
         }
-        let mut fill = adj_start.clone();
-        let mut adj = vec![0u32; adj_start[n] as usize];
+        for (c, a) in self.patch_centroid.iter_mut().zip(&self.patch_area) {
+            *c /= *a;
+        }
+        // Patch adjacency through intact bonds (CSR, sorted, no repeats).
+        let np = self.patch_area.len();
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
         for k in 0..bonds.len() {
             if bonds.state[k] == BondState::Intact {
-                let (a, b) = (bonds.a[k] as usize, bonds.b[k] as usize);
-                adj[fill[a] as usize] = b as u32;
-                fill[a] += 1;
-                adj[fill[b] as usize] = a as u32;
-                fill[b] += 1;
+                let (p, q) = (
+                    self.patch_of[bonds.a[k] as usize],
+                    self.patch_of[bonds.b[k] as usize],
+                );
+                if p != q {
+                    pairs.push((p, q));
+                    pairs.push((q, p));
+                }
             }
         }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut adj_start = vec![0u32; np + 1];
+        for &(p, _) in &pairs {
+            adj_start[p as usize + 1] += 1;
+        }
+        for p in 0..np {
+            adj_start[p + 1] += adj_start[p];
+        }
+        let adj: Vec<u32> = pairs.iter().map(|&(_, q)| q).collect();
+        // Each element's neighbourhood: breadth-first over patches within ℓ of its centroid.
         let l2 = self.length * self.length;
         self.start.clear();
         self.members.clear();
         self.weights.clear();
         self.size.clear();
         self.start.push(0);
-        // Breadth-first search from each element, expanding only through members.
-        let mut seen = vec![u32::MAX; n];
-        let mut queue: Vec<u32> = Vec::new();
+        let mut seen = vec![u32::MAX; np];
         for i in 0..n {
             let xi = el.ref_centroid[i];
             let first = self.members.len();
-            queue.clear();
-            queue.push(i as u32);
-            seen[i] = i as u32;
-            let mut head = 0;
-            while head < queue.len() {
-                let j = queue[head] as usize;
+            let own = self.patch_of[i];
+            seen[own as usize] = i as u32;
+            self.members.push(own);
+            let mut head = first;
+            while head < self.members.len() {
+                let p = self.members[head] as usize;
                 head += 1;
-                self.members.push(j as u32);
-                for &m in &adj[adj_start[j] as usize..adj_start[j + 1] as usize] {
-                    let m = m as usize;
-                    if seen[m] != i as u32 && (el.ref_centroid[m] - xi).norm_squared() <= l2 {
-                        seen[m] = i as u32;
-                        queue.push(m as u32);
+                for &q in &adj[adj_start[p] as usize..adj_start[p + 1] as usize] {
+                    let qu = q as usize;
+                    if seen[qu] != i as u32 && (self.patch_centroid[qu] - xi).norm_squared() <= l2 {
+                        seen[qu] = i as u32;
+                        self.members.push(q);
                     }
                 }
             }
             let (mut total, mut area) = (0.0, 0.0);
-            for &j in &self.members[first..] {
-                let r2 = (el.ref_centroid[j as usize] - xi).norm_squared();
-                let w = el.area[j as usize] * (1.0 - r2 / l2).powi(2);
+            for &p in &self.members[first..] {
+                let p = p as usize;
+                let r2 = (self.patch_centroid[p] - xi).norm_squared();
+                let w = self.patch_area[p] * (1.0 - (r2 / l2).min(1.0)).powi(2);
                 self.weights.push(w);
                 total += w;
-                area += el.area[j as usize];
+                area += self.patch_area[p];
             }
-            for w in &mut self.weights[first..] {
-                *w /= total;
+            if total > 0.0 {
+                for w in &mut self.weights[first..] {
+                    *w /= total;
+                }
+            } else {
+                // Not reached: the own patch's centroid lies in the element's bin, within
+                // 0.71 ℓ of its centroid. Kept so that a weight is never NaN.
+                self.weights[first] = 1.0;
             }
             self.size.push(area.sqrt());
             self.start.push(self.members.len() as u32);
         }
+        self.patch_stress.resize(np, Mat2::zeros());
         self.averaged.resize(n, Mat2::zeros());
     }
 
-    /// `sqrt(Σ Aⱼ)` over each element's neighbourhood, m (the `neighbourhood` size measure).
+    /// `sqrt(Σ A_P)` over each element's neighbourhood, m (the `neighbourhood` size measure).
     pub fn sizes(&self) -> &[Real] {
         &self.size
     }
 
-    /// The members of element `i`'s neighbourhood (its own index first).
+    /// The patches of element `i`'s neighbourhood (its own first).
     pub fn members(&self, i: usize) -> &[u32] {
         &self.members[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The patch of each element.
+    pub fn patches(&self) -> &[u32] {
+        &self.patch_of
     }
 
     /// The averaged stress of every element from the elements' current corotated stresses and
     /// rotations, global frame, Pa (also kept for [`Averaging::averaged`]).
     pub fn average(&mut self, el: &Elements) -> &[Mat2] {
-        let global: Vec<Mat2> = (0..el.len())
-            .map(|i| {
-                let r = rot(el.rotation[i]);
-                r * el.stress[i] * r.transpose()
-            })
-            .collect();
+        self.patch_stress.fill(Mat2::zeros());
+        for i in 0..el.len() {
+            let r = rot(el.rotation[i]);
+            let p = self.patch_of[i] as usize;
+            self.patch_stress[p] += r * el.stress[i] * r.transpose() * el.area[i];
+        }
+        for (s, a) in self.patch_stress.iter_mut().zip(&self.patch_area) {
+            *s /= *a;
+        }
         for i in 0..el.len() {
             let (s, e) = (self.start[i] as usize, self.start[i + 1] as usize);
             let mut sum = Mat2::zeros();
-            for (j, w) in self.members[s..e].iter().zip(&self.weights[s..e]) {
-                sum += global[*j as usize] * *w;
+            for (p, w) in self.members[s..e].iter().zip(&self.weights[s..e]) {
+                sum += self.patch_stress[*p as usize] * *w;
             }
             self.averaged[i] = sum;
         }
@@ -235,29 +313,56 @@ mod tests {
         (el, bonds)
     }
 
-    /// Claim: in an intact convex block each neighbourhood is exactly the set of elements whose
-    /// reference centroid lies within ℓ (brute force over all pairs), its own element first, and
-    /// its size is `sqrt` of their total area (to 1e-12); a uniform stress field, rotated into
-    /// each element's corotated frame with its own rotation, averages back to the field (the
-    /// weights sum to 1) to 1e-12 relative.
+    /// Claim: in an intact convex block each neighbourhood holds its own patch first, only
+    /// patches whose centroids lie within ℓ of the element's (exactly, brute force over all
+    /// patches), and every element within ℓ − √2 ℓ/2 (a bin's diagonal less) lies in one of
+    /// them; its size is `sqrt` of their total area (to 1e-12); every patch lies in one bin. A
+    /// uniform stress field, rotated into each element's corotated frame with its own rotation,
+    /// averages back to the field (the weights sum to 1) to 1e-12 relative.
     #[test]
     fn neighbourhoods_are_the_disc_and_a_uniform_field_averages_to_itself() {
         let (mut el, bonds) = block();
-        let avg = Averaging::new(0.23, &el, &bonds);
-        let l2 = 0.23 * 0.23;
+        let l = 0.23;
+        let avg = Averaging::new(l, &el, &bonds);
+        let np = avg.patches().iter().max().unwrap() + 1;
+        let mut patch_centroid = vec![Vec2::zeros(); np as usize];
+        let mut patch_area = vec![0.0; np as usize];
         for i in 0..el.len() {
-            let mut want: Vec<u32> = (0..el.len() as u32)
-                .filter(|&j| {
-                    (el.ref_centroid[j as usize] - el.ref_centroid[i]).norm_squared() <= l2
+            let p = avg.patches()[i] as usize;
+            patch_centroid[p] += el.ref_centroid[i] * el.area[i];
+            patch_area[p] += el.area[i];
+        }
+        for p in 0..np as usize {
+            patch_centroid[p] /= patch_area[p];
+        }
+        let bin = |x: Vec2| ((x.x / (0.5 * l)).floor(), (x.y / (0.5 * l)).floor());
+        for i in 0..el.len() {
+            for j in 0..el.len() {
+                if avg.patches()[i] == avg.patches()[j] {
+                    assert_eq!(bin(el.ref_centroid[i]), bin(el.ref_centroid[j]));
+                }
+            }
+        }
+        let reach = l - 0.5 * l * 2f64.sqrt();
+        for i in 0..el.len() {
+            let xi = el.ref_centroid[i];
+            let got = avg.members(i);
+            assert_eq!(got[0], avg.patches()[i]);
+            let mut want: Vec<u32> = (0..np)
+                .filter(|&p| {
+                    p == got[0] || (patch_centroid[p as usize] - xi).norm_squared() <= l * l
                 })
                 .collect();
-            let got = avg.members(i);
-            assert_eq!(got[0], i as u32);
-            let mut got = got.to_vec();
-            got.sort_unstable();
+            let mut sorted = got.to_vec();
+            sorted.sort_unstable();
             want.sort_unstable();
-            assert_eq!(got, want, "element {i}");
-            let area: Real = want.iter().map(|&j| el.area[j as usize]).sum();
+            assert_eq!(sorted, want, "element {i}");
+            for j in 0..el.len() {
+                if (el.ref_centroid[j] - xi).norm() <= reach {
+                    assert!(got.contains(&avg.patches()[j]), "element {j} near {i}");
+                }
+            }
+            let area: Real = want.iter().map(|&p| patch_area[p as usize]).sum();
             assert!((avg.sizes()[i] - area.sqrt()).abs() < 1e-12);
         }
         let field = Mat2::new(1.0e6, -0.3e6, -0.3e6, -2.5e6);
@@ -274,8 +379,8 @@ mod tests {
     }
 
     /// Claim: no neighbourhood reaches across a crack. With every bond that crosses x = 1 m
-    /// broken, no element left of the line has a member right of it, and the other way round;
-    /// the elements touching the crack keep fewer members than their mirror images away from it.
+    /// broken, no element left of the line has an element right of it in its neighbourhood, and
+    /// the other way round; the elements near the crack average over less area than intact.
     #[test]
     fn a_crack_bounds_the_neighbourhoods() {
         let (el, mut bonds) = block();
@@ -289,8 +394,12 @@ mod tests {
         let intact = Averaging::new(0.23, &el, &block().1);
         let mut fewer = 0;
         for i in 0..el.len() {
-            assert!(avg.members(i).iter().all(|&j| side(j as usize) == side(i)));
-            if avg.members(i).len() < intact.members(i).len() {
+            for j in 0..el.len() {
+                if avg.members(i).contains(&avg.patches()[j]) {
+                    assert_eq!(side(j), side(i), "{j} in the neighbourhood of {i}");
+                }
+            }
+            if avg.sizes()[i] < intact.sizes()[i] {
                 fewer += 1;
             }
         }
