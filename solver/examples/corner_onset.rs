@@ -4,10 +4,12 @@
 //! or the first element splits, and prints the time, the mean pressure, what failed and where
 //! (distance from the punch edge, depth), for every density × averaging length.
 //!
-//! `cargo run --release -p indent-solver --example corner_onset -- WIDTH DENSITIES LENGTHS [RATE]`
-//! e.g. `-- 1.0 5,10,20 0,0.1,0.2`; DENSITIES and LENGTHS comma separated; RATE (/m) gives the
-//! exponential size–strength curve with L0 = 0.32 m on the neighbourhood size measure (element
-//! measure for point checks); without it the strength is the same everywhere (s = 1).
+//! `cargo run --release -p indent-solver --example corner_onset -- WIDTH DENSITIES LENGTHS [RATE]
+//! [elastic]`, e.g. `-- 1.0 5,10,20 0,0.1,0.2`; DENSITIES and LENGTHS comma separated; RATE (/m)
+//! gives the exponential size–strength curve with L0 = 0.32 m on the neighbourhood size measure
+//! (element measure for point checks), 0 the same strength everywhere (s = 1, the default);
+//! `elastic` turns plasticity off (an elastic–brittle layer: the singular field the point checks
+//! see, without the corner's yielding).
 use solver::strength::{SizeMeasure, SizeStrength};
 use solver::{BondState, Cells, Scene, Simulation, StrainMeasure};
 
@@ -31,8 +33,12 @@ fn main() {
     let width = args.next().map_or(1.0, |s| num(&s, "WIDTH (m)"));
     let densities = list(args.next(), "5,10,20", "DENSITIES");
     let lengths = list(args.next(), "0,0.1,0.2", "LENGTHS (m)");
-    let rate = args.next().map(|s| num(&s, "RATE (/m)"));
-    println!("B = {width} m, rate {rate:?}");
+    let rate = args
+        .next()
+        .map(|s| num(&s, "RATE (/m)"))
+        .filter(|&r| r > 0.0);
+    let elastic = args.next().as_deref() == Some("elastic");
+    println!("B = {width} m, rate {rate:?}, plasticity {}", !elastic);
     for &density in &densities {
         for &length in &lengths {
             let mut scene = Scene::paper(width);
@@ -41,6 +47,7 @@ fn main() {
             scene.mesh.jitter = 0.2;
             scene.numerics.strain = StrainMeasure::Log;
             scene.failure.averaging_length = length;
+            scene.model.plasticity = !elastic;
             scene.strength.curve = match rate {
                 Some(rate) => SizeStrength::Exponential {
                     l0: 0.32,
