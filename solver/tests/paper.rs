@@ -116,7 +116,7 @@ fn on_mixed_cells(width: f64, rate: f64) -> Scene {
 /// B = 1.0, 0.6 and 0.2 m, each within 10%, from one scene for all widths (`on_mixed_cells`),
 /// and the peak (the collapse) for B = 1 m at the paper's 0.3 s within 30%.
 #[test]
-#[ignore = "not reached: at 13 /m, the best rate measured on mixed cells, the peaks are 33.0, 42.2 and 47.8 MPa (-22%, -41%, -57%) with the first-chip stop (calibration); without it B = 1 m collapses at 0.274 s (-9%) at the same 33.0 MPa and B = 0.6 m runs on past 0.225 s (not measured to its end). B = 0.2 m alone runs over half an hour"]
+#[ignore = "not reached: at 13 /m, the best rate measured on mixed cells, the peaks are 33.0, 42.2 and 47.8 MPa (-22%, -41%, -57%) with the first-chip stop (calibration); without it B = 1 m collapses at 0.274 s (-9%) at the same 33.0 MPa and B = 0.6 m had not collapsed after twice the computing time the stopped run took to its 0.225 s (not run to its end). B = 0.2 m alone runs over half an hour"]
 fn the_papers_three_peaks_within_ten_percent() {
     let rate = 13.0;
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
