@@ -227,7 +227,8 @@ fn empty_axes_and_zip_mismatch_are_errors() {
     assert!(e.contains("given twice"), "{e}");
 }
 
-/// Negative and NaN values are rejected with the case and the field that is out of range.
+/// Negative and NaN values are rejected with the case and the field that is out of range; so is
+/// the neighbourhood size measure without an averaging length.
 #[test]
 fn negative_and_nan_values_are_errors() {
     let e = err("[axes]\nindenter.width = [1.0, -0.6]\n");
@@ -239,6 +240,14 @@ fn negative_and_nan_values_are_errors() {
     assert!(e.contains("`numerics.safety_factor` = NaN"), "{e}");
     let e = err("[scene]\nlayer.thickness = -1.0\n");
     assert!(e.contains("`layer.thickness` = -1"), "{e}");
+    let e = err("[scene]\nfailure.averaging_length = -0.1\n");
+    assert!(e.contains("`failure.averaging_length` = -0.1"), "{e}");
+    // The neighbourhood size measure needs an averaging length.
+    let e = err("[scene]\nstrength.measure = \"neighbourhood\"\n");
+    assert!(
+        e.contains("`failure.averaging_length` = 0") && e.contains("neighbourhood"),
+        "{e}"
+    );
 }
 
 /// Every built-in study parses and expands, and its ids are unique.

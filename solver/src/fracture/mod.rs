@@ -106,8 +106,8 @@ impl FailureParams {
         check(
             "averaging_length",
             self.averaging_length,
-            |v| v >= 0.0,
-            "a length ≥ 0 m (0: point checks)",
+            |v| v == 0.0 || v >= 1e-4,
+            "0 (point checks) or a length of at least 1e-4 m",
         )
     }
 }
