@@ -199,6 +199,19 @@ impl Bonds {
         }
     }
 
+    /// Whether normal traction `tn` (tension positive) and shear traction `ts`, Pa, break bond
+    /// `k`: `tn > T` or `|ts| > c + μ max(−tn, 0)` (`c + μ (−tn)` for eq. 1 alone).
+    #[inline(always)]
+    pub fn exceeds(&self, k: usize, tn: Real, ts: Real) -> bool {
+        let compression = if self.friction_in_tension {
+            -tn
+        } else {
+            (-tn).max(0.0)
+        };
+        tn > self.tension_limit[k]
+            || ts.abs() > self.cohesion_limit[k] + self.friction * compression
+    }
+
     /// Number of bonds (intact and broken).
     pub fn len(&self) -> usize {
         self.a.len()
@@ -325,15 +338,7 @@ impl Bonds {
                 let half_spread = d * (0.5 / 3f64.sqrt());
                 for g in [gm + half_spread, gm - half_spread] {
                     let tn = kfn * (g.x * s.y - g.y * s.x);
-                    let ts = kfs * g.dot(&s);
-                    let compression = if self.friction_in_tension {
-                        -tn
-                    } else {
-                        (-tn).max(0.0)
-                    };
-                    if tn > self.tension_limit[k]
-                        || ts.abs() > self.cohesion_limit[k] + self.friction * compression
-                    {
+                    if self.exceeds(k, tn, kfs * g.dot(&s)) {
                         breaks.push(k as u32);
                         break;
                     }

@@ -172,6 +172,23 @@ fn split_conserves_mass_momentum_and_topology() {
     }
 }
 
+/// Ice on `m` under strong mass-proportional damping (quasi-static loading), its bottom edge on
+/// a roller.
+fn damped_on_roller(m: &mesh::Mesh) -> System {
+    let integ = IntegratorParams {
+        damping: Damping::MassProportional { alpha: 2000.0 },
+        ..IntegratorParams::default()
+    };
+    let mut sys = System::new(m, Elastic::default(), BondParams::default(), integ);
+    sys.support(
+        |e| e.p0.y == 0.0 && e.p1.y == 0.0,
+        solver::Support::Roller {
+            normal: vec2(0.0, 1.0),
+        },
+    );
+    sys
+}
+
 /// Two ice elements (1 m × 0.2 m each) bonded along a 1 m line. The lower one rests on a roller
 /// (free to expand sideways, so both elements strain alike and the bond sees no shear from
 /// Poisson expansion). The upper one takes a normal load at its top mid-point; the shear acts as
@@ -189,18 +206,7 @@ fn break_specimen_with(
     mesh_line: MeshLine,
     averaging_length: Real,
 ) -> (Real, Real) {
-    let m = mesh::structured_quads(Vec2::zeros(), 1.0, 0.4, 1, 2);
-    let integ = IntegratorParams {
-        damping: Damping::MassProportional { alpha: 2000.0 },
-        ..IntegratorParams::default()
-    };
-    let mut sys = System::new(&m, Elastic::default(), BondParams::default(), integ);
-    sys.support(
-        |e| e.p0.y == 0.0 && e.p1.y == 0.0,
-        solver::Support::Roller {
-            normal: vec2(0.0, 1.0),
-        },
-    );
+    let mut sys = damped_on_roller(&mesh::structured_quads(Vec2::zeros(), 1.0, 0.4, 1, 2));
     let params = FailureParams {
         splits: false,
         mesh_line,
@@ -329,18 +335,7 @@ fn averaged_check_breaks_a_bond_at_the_tensile_strength() {
 /// mid-points of its top row, ramped slowly under damping (uniaxial compression); bonds are
 /// checked too. Returns the applied pressure at the step of the first split, Pa.
 fn first_split_in_compression(averaging_length: Real) -> Real {
-    let m = mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 4, 4);
-    let integ = IntegratorParams {
-        damping: Damping::MassProportional { alpha: 2000.0 },
-        ..IntegratorParams::default()
-    };
-    let mut sys = System::new(&m, Elastic::default(), BondParams::default(), integ);
-    sys.support(
-        |e| e.p0.y == 0.0 && e.p1.y == 0.0,
-        solver::Support::Roller {
-            normal: vec2(0.0, 1.0),
-        },
-    );
+    let mut sys = damped_on_roller(&mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 4, 4));
     let params = FailureParams {
         averaging_length,
         ..FailureParams::default()

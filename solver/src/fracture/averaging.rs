@@ -38,6 +38,7 @@ use crate::bond::{BondState, Bonds};
 use crate::element::{Elements, rot};
 use crate::fracture::SplitRequest;
 use crate::fracture::criteria::{SplitLimits, split_check};
+use crate::fracture::topology::find;
 use crate::material::principal_values;
 use crate::math::{Mat2, Real, Vec2};
 
@@ -62,17 +63,8 @@ pub struct Averaging {
     size: Vec<Real>,
     /// Area-mean stress of each patch at the last check, global frame, Pa.
     patch_stress: Vec<Mat2>,
-    /// Averaged stresses of the last check, global frame, Pa.
+    /// Averaged stresses of the last average, global frame, Pa.
     averaged: Vec<Mat2>,
-}
-
-/// Union–find root with path halving.
-fn find(p: &mut [u32], mut x: u32) -> u32 {
-    while p[x as usize] != x {
-        p[x as usize] = p[p[x as usize] as usize];
-        x = p[x as usize];
-    }
-    x
 }
 
 impl Averaging {
@@ -215,13 +207,12 @@ impl Averaging {
     }
 
     /// The averaged stress of every element from the elements' current corotated stresses and
-    /// rotations, global frame, Pa (also kept for [`Averaging::averaged`]).
+    /// rotations, global frame, Pa.
     pub fn average(&mut self, el: &Elements) -> &[Mat2] {
         self.patch_stress.fill(Mat2::zeros());
         for i in 0..el.len() {
-            let r = rot(el.rotation[i]);
             let p = self.patch_of[i] as usize;
-            self.patch_stress[p] += r * el.stress[i] * r.transpose() * el.area[i];
+            self.patch_stress[p] += el.global_stress(i) * el.area[i];
         }
         for (s, a) in self.patch_stress.iter_mut().zip(&self.patch_area) {
             *s /= *a;
@@ -234,11 +225,6 @@ impl Averaging {
             }
             self.averaged[i] = sum;
         }
-        &self.averaged
-    }
-
-    /// The averaged stresses of the last [`Averaging::average`] or [`Averaging::check`], Pa.
-    pub fn averaged(&self) -> &[Mat2] {
         &self.averaged
     }
 
@@ -267,16 +253,7 @@ impl Averaging {
                 let t = rot(el.rotation[a]) * t0; // unit tangent; outward normal of a: (t.y, −t.x)
                 let n = Vec2::new(t.y, -t.x);
                 let traction = s * n;
-                let tn = traction.dot(&n);
-                let ts = traction.dot(&t);
-                let compression = if bonds.friction_in_tension {
-                    -tn
-                } else {
-                    (-tn).max(0.0)
-                };
-                if tn > bonds.tension_limit[k]
-                    || ts.abs() > bonds.cohesion_limit[k] + bonds.friction * compression
-                {
+                if bonds.exceeds(k, traction.dot(&n), traction.dot(&t)) {
                     breaks.push(k as u32);
                 }
             }

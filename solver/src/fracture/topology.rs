@@ -226,17 +226,19 @@ fn insert_vertex(poly: &mut Vec<Vec2>, p0: &Vec2, p1: &Vec2, x: Vec2) {
     }
 }
 
+/// Union–find root of `x` in the parent table `p`, with path halving.
+pub(crate) fn find(p: &mut [u32], mut x: u32) -> u32 {
+    while p[x as usize] != x {
+        p[x as usize] = p[p[x as usize] as usize];
+        x = p[x as usize];
+    }
+    x
+}
+
 /// Fragment id of every element (connected components of intact bonds, numbered by their lowest
 /// element) and the number of fragments.
 pub fn fragments(n: usize, bonds: &Bonds) -> (Vec<u32>, usize) {
     let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
     for k in 0..bonds.len() {
         if bonds.state[k] == BondState::Intact {
             let (a, b) = (find(&mut parent, bonds.a[k]), find(&mut parent, bonds.b[k]));
