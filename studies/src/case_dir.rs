@@ -329,15 +329,26 @@ impl CaseDir {
 
     /// The last frame taken (from its JSON), if any.
     pub fn last_frame(&self) -> Result<Option<Frame>> {
-        let Some(last) = self.frame_files("json").pop() else {
-            return Ok(None);
-        };
-        let text = std::fs::read_to_string(&last)
-            .with_context(|| format!("reading {}", last.display()))?;
-        let frame =
-            serde_json::from_str(&text).with_context(|| format!("parsing {}", last.display()))?;
-        Ok(Some(frame))
+        match self.frame_files("json").pop() {
+            Some(last) => read_frame(&last).map(Some),
+            None => Ok(None),
+        }
     }
+
+    /// Every frame taken (from their JSON), in time order (`frame_final` last).
+    pub fn frames(&self) -> Result<Vec<Frame>> {
+        self.frame_files("json")
+            .iter()
+            .map(|p| read_frame(p))
+            .collect()
+    }
+}
+
+/// A frame from its JSON file.
+fn read_frame(path: &Path) -> Result<Frame> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
 }
 
 #[cfg(test)]

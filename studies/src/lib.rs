@@ -22,6 +22,7 @@ pub mod guard;
 pub mod hash;
 pub mod markdown;
 pub mod plan;
+pub mod presets;
 pub mod reference;
 pub mod report;
 pub mod results;

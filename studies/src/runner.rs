@@ -66,7 +66,12 @@ impl RunOptions {
         Self {
             jobs,
             frames,
-            final_frame: frames || study.report.figures.contains(&Figure::Frames),
+            final_frame: frames
+                || study
+                    .report
+                    .figures
+                    .iter()
+                    .any(|f| matches!(f, Figure::Frames { .. })),
             ..Self::default()
         }
     }

@@ -268,10 +268,10 @@ impl StudyDef {
         })?;
         let base = match &raw.preset {
             None => Scene::default(),
-            Some(p) => Scene::preset(p).ok_or_else(|| StudyError::UnknownPreset {
+            Some(p) => crate::presets::preset(p).ok_or_else(|| StudyError::UnknownPreset {
                 preset: p.clone(),
                 file: file.clone(),
-                expected: Scene::PRESETS.join(", "),
+                expected: crate::presets::PRESETS.join(", "),
             })?,
         };
         let mut base_table = Table::try_from(&base).map_err(|e| StudyError::Parse {

@@ -250,12 +250,12 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
             ),
             Err(e) => return Ok(bad_input(&e.to_string())),
         },
-        (None, Some(p)) => match solver::Scene::preset(p) {
+        (None, Some(p)) => match studies::presets::preset(p) {
             Some(s) => (s, p.clone()),
             None => {
                 return Ok(bad_input(&format!(
                     "unknown preset `{p}`: expected one of {}",
-                    solver::Scene::PRESETS.join(", ")
+                    studies::presets::PRESETS.join(", ")
                 )));
             }
         },
@@ -750,7 +750,7 @@ fn run() -> anyhow::Result<ExitCode> {
                 }
             }
             println!("scene presets (indent run --preset NAME, or preset = \"NAME\" in a study):");
-            for p in solver::Scene::PRESETS {
+            for p in studies::presets::PRESETS {
                 println!("  {p}");
             }
             Ok(ExitCode::SUCCESS)

@@ -95,8 +95,16 @@ pub fn render(frames: &[(String, Frame, f64)], title: &str) -> Result<String> {
 }
 
 /// The section: each case's last frame (as [`crate::case_dir::CaseDir::last_frame`] reads it)
-/// in one figure; none if no case took frames.
-pub(super) fn section(cx: &Context) -> Result<Section> {
+/// in one figure, or with `case` every frame of that case in time order; none if no case took
+/// frames.
+pub(super) fn section(cx: &Context, case: Option<&str>) -> Result<Section> {
+    match case {
+        None => last_frames(cx),
+        Some(id) => sequence(cx, id),
+    }
+}
+
+fn last_frames(cx: &Context) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
     let names = labels(study, df)?;
     let mut frames = Vec::new();
@@ -123,4 +131,39 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     }
     let svg = render(&frames, &format!("{}: where each case stopped", study.name))?;
     Ok(Section::new(md, Some(("frames.svg".into(), svg))))
+}
+
+fn sequence(cx: &Context, id: &str) -> Result<Section> {
+    let Some(r) = cx.results.iter().find(|r| r.spec.id == id) else {
+        let ids: Vec<&str> = cx.results.iter().map(|r| r.spec.id.as_str()).collect();
+        anyhow::bail!(
+            "figure `frames`: no case `{id}` in study {} (cases: {})",
+            cx.study.name,
+            ids.join(", ")
+        );
+    };
+    let b = 0.5 * r.spec.scene.indenter.width;
+    let all = r.dir.frames()?;
+    let last = all.len().saturating_sub(1);
+    let frames: Vec<_> = all
+        .into_iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let end = if k == last { " (end)" } else { "" };
+            (format!("t = {:.3} s{end}", f.time), f, b)
+        })
+        .collect();
+    let md = format!(
+        "## Frames of `{id}`\n\nEvery frame the case took, in time order, the last where it \
+         stopped; near the indenter (0 ≤ x ≤ 5b, the top 4b of the layer): fragments coloured \
+         (the intact body grey), and the von Mises stress.\n\n"
+    );
+    if frames.is_empty() {
+        return Ok(Section::new(
+            md + "No frames were taken (set `run.frames`, or run with `--frames`).\n\n",
+            None,
+        ));
+    }
+    let svg = render(&frames, &format!("{}: {id} in time", cx.study.name))?;
+    Ok(Section::new(md, Some((format!("frames_{id}.svg"), svg))))
 }

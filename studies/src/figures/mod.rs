@@ -50,8 +50,13 @@ pub enum Figure {
         /// Axis giving one line per value (optional).
         series: Option<String>,
     },
-    /// Element maps of each case's last frame: fragments and von Mises stress.
-    Frames,
+    /// Element maps of each case's last frame: fragments and von Mises stress; with `case`,
+    /// every frame of that one case in time order (`frames_<case>.svg`).
+    Frames {
+        /// The id of the case whose frames are shown in sequence (optional).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        case: Option<String>,
+    },
     /// Calibration against the paper's three peaks over one parameter axis: each width's peak
     /// against the parameter, a log-linear fit per width, the parameter that minimises the
     /// squared log errors of all three together, and the sensitivity `d ln p / dx`.
@@ -74,7 +79,7 @@ impl Figure {
             Figure::SpeedAccuracy => "speed-accuracy",
             Figure::Stability { .. } => "stability",
             Figure::Trend { .. } => "trend",
-            Figure::Frames => "frames",
+            Figure::Frames { .. } => "frames",
             Figure::Calibration { .. } => "calibration",
             Figure::LimitLoad => "limit-load",
         }
@@ -126,8 +131,12 @@ pub fn check(figure: &Figure, study: &StudyDef) -> Result<(), String> {
         | Figure::PressureArea
         | Figure::Convergence
         | Figure::SpeedAccuracy
-        | Figure::Frames
+        | Figure::Frames { case: None }
         | Figure::LimitLoad => Ok(()),
+        Figure::Frames { case: Some(id) } if id.is_empty() => {
+            Err("`case` names no case (an empty id)".into())
+        }
+        Figure::Frames { case: Some(_) } => Ok(()),
     }
 }
 
@@ -140,7 +149,7 @@ pub fn section(figure: &Figure, cx: &Context) -> Result<Section> {
         Figure::SpeedAccuracy => speed_accuracy::section(cx),
         Figure::Stability { x, y } => stability::section(cx, x, y),
         Figure::Trend { x, series } => trend::section(cx, x, series.as_deref()),
-        Figure::Frames => frames::section(cx),
+        Figure::Frames { case } => frames::section(cx, case.as_deref()),
         Figure::Calibration { x } => calibration::section(cx, x),
         Figure::LimitLoad => limit_load::section(cx),
     }

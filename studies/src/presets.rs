@@ -1,0 +1,85 @@
+//! Named base scenes: `indent run --preset NAME` and `preset = "NAME"` in a study.
+//!
+//! - `paper-b1.0`, `paper-b0.6`, `paper-b0.2`: the paper's parameters and failure rules
+//!   ([`Scene::paper`]): point checks, s(L) at the element's size, the run ends at the first chip
+//!   at the minimum split size.
+//! - `calibrated-b1.0`, `calibrated-b0.6`, `calibrated-b0.2`: the same with the regularised
+//!   failure check and the refitted size–strength curve of the `calibration` study
+//!   (`studies/presets/calibrated.toml`, one file for all widths).
+//!
+//! The presets live in the harness as data, not in the solver: the solver's source fingerprint
+//! keys the case cache to the code, and a preset's values reach a case only through its resolved
+//! scene, which its hash covers.
+
+use solver::Scene;
+
+/// The calibrated model's keys on top of [`Scene::paper`] (TOML, dotted keys).
+pub const CALIBRATED: &str = include_str!("../presets/calibrated.toml");
+
+/// Names of the presets.
+pub const PRESETS: [&str; 6] = [
+    "paper-b1.0",
+    "paper-b0.6",
+    "paper-b0.2",
+    "calibrated-b1.0",
+    "calibrated-b0.6",
+    "calibrated-b0.2",
+];
+
+/// The preset `name`, or `None` if there is no such preset.
+pub fn preset(name: &str) -> Option<Scene> {
+    let (family, width) = name.split_once("-b")?;
+    let width: f64 = match width {
+        "1.0" => 1.0,
+        "0.6" => 0.6,
+        "0.2" => 0.2,
+        _ => return None,
+    };
+    match family {
+        "paper" => Some(Scene::paper(width)),
+        "calibrated" => {
+            let mut scene: Scene = toml::from_str(CALIBRATED).ok()?;
+            scene.indenter.width = width;
+            Some(scene)
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every listed name resolves, with the width its name says; an unknown one does not.
+    #[test]
+    fn every_preset_resolves_with_its_width() {
+        for name in PRESETS {
+            let scene = preset(name).unwrap_or_else(|| panic!("{name}"));
+            assert!(
+                name.ends_with(&format!("b{:.1}", scene.indenter.width)),
+                "{name}"
+            );
+        }
+        assert!(preset("paper-b0.5").is_none());
+        assert!(preset("calibrated").is_none());
+    }
+
+    /// The calibrated file sets only scene keys (it parses strictly) and differs from the paper's
+    /// scene in the failure check it regularises: a positive averaging length, the neighbourhood
+    /// measure, and no first-chip stop; everything it does not name is the paper's.
+    #[test]
+    fn calibrated_is_the_paper_with_the_regularised_check() {
+        let (paper, calibrated) = (Scene::paper(1.0), preset("calibrated-b1.0"));
+        let calibrated = calibrated.unwrap_or_else(|| panic!("calibrated-b1.0"));
+        assert!(calibrated.failure.averaging_length > 0.0);
+        assert!(!calibrated.failure.stop_at_minimum);
+        assert_eq!(
+            calibrated.strength.measure,
+            solver::strength::SizeMeasure::Neighbourhood
+        );
+        assert_eq!(calibrated.material, paper.material);
+        assert_eq!(calibrated.plastic, paper.plastic);
+        assert_eq!(calibrated.layer, paper.layer);
+        assert_eq!(calibrated.indenter, paper.indenter);
+    }
+}
