@@ -1,14 +1,15 @@
 //! The committed reports (`reports/<study>/`) are what the report code renders from their own
-//! `results.csv`: every section of `summary.md` including the findings, except the two drawn from
+//! `results.csv`: every section of `summary.md` including the findings, except those drawn from
 //! case files (pressure–time curves from the histories, fragmentation frames), and every SVG
-//! except those two. This keeps the reports, the study files' findings and the report code in
+//! except those. This keeps the reports, the study files' findings and the report code in
 //! step without running a case.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
 use studies::runner::StudyRun;
 
-/// Sections drawn from case files, which a results table alone cannot render.
+/// Sections drawn from case files, which a results table alone cannot render (by the start of
+/// their heading: `Fragmentation frames of `case`` too).
 const FROM_CASE_FILES: [&str; 2] = ["Pressure against time", "Fragmentation frames"];
 
 /// `## ` sections of a summary, as (heading, text).
@@ -18,7 +19,7 @@ fn sections(md: &str) -> Vec<(String, String)> {
             let (head, rest) = s.split_once('\n').unwrap_or((s, ""));
             (head.trim_start_matches("# ").to_string(), rest.to_string())
         })
-        .filter(|(h, _)| !FROM_CASE_FILES.contains(&h.as_str()))
+        .filter(|(h, _)| !FROM_CASE_FILES.iter().any(|f| h.starts_with(f)))
         .collect()
 }
 
@@ -69,7 +70,8 @@ fn committed_reports_render_the_same_from_their_results() {
             );
         }
         for (name, svg) in &svgs {
-            if name == "pressure_time.svg" || name == "frames.svg" || name == "limit_load.svg" {
+            if name == "pressure_time.svg" || name.starts_with("frames") || name == "limit_load.svg"
+            {
                 continue;
             }
             let committed = std::fs::read_to_string(dir.join(name)).unwrap();

@@ -134,6 +134,21 @@ fn last_frames(cx: &Context) -> Result<Section> {
 }
 
 fn sequence(cx: &Context, id: &str) -> Result<Section> {
+    let md = format!(
+        "## Fragmentation frames of `{id}`\n\nEvery frame the case took, in time order, the last \
+         where it stopped; near the indenter (0 ≤ x ≤ 5b, the top 4b of the layer): fragments \
+         coloured (the intact body grey), and the von Mises stress.\n\n"
+    );
+    let none = |md: String| {
+        Section::new(
+            md + "No frames were taken (set `run.frames`, or run with `--frames`).\n\n",
+            None,
+        )
+    };
+    if cx.results.is_empty() {
+        // Rendered from the results table alone: no case files to read.
+        return Ok(none(md));
+    }
     let Some(r) = cx.results.iter().find(|r| r.spec.id == id) else {
         let ids: Vec<&str> = cx.results.iter().map(|r| r.spec.id.as_str()).collect();
         anyhow::bail!(
@@ -153,16 +168,8 @@ fn sequence(cx: &Context, id: &str) -> Result<Section> {
             (format!("t = {:.3} s{end}", f.time), f, b)
         })
         .collect();
-    let md = format!(
-        "## Frames of `{id}`\n\nEvery frame the case took, in time order, the last where it \
-         stopped; near the indenter (0 ≤ x ≤ 5b, the top 4b of the layer): fragments coloured \
-         (the intact body grey), and the von Mises stress.\n\n"
-    );
     if frames.is_empty() {
-        return Ok(Section::new(
-            md + "No frames were taken (set `run.frames`, or run with `--frames`).\n\n",
-            None,
-        ));
+        return Ok(none(md));
     }
     let svg = render(&frames, &format!("{}: {id} in time", cx.study.name))?;
     Ok(Section::new(md, Some((format!("frames_{id}.svg"), svg))))
