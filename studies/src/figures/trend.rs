@@ -155,18 +155,24 @@ pub(super) fn check(study: &StudyDef, x: &str, series: Option<&str>) -> Result<(
 /// figure.
 pub(super) fn section(cx: &Context, x: &str, series: Option<&str>) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
-    // The series label: the series axis, or all axes of its zip group (joined by " / ") when it
-    // varies together with others, so that zipped variants are not averaged together.
+    // The series label: the series axis, or all axes of its zip group but x (joined by " / ")
+    // when it varies together with others, so that zipped variants are not averaged together.
+    let group: Vec<String> = match series {
+        None => Vec::new(),
+        Some(s) => study
+            .dims
+            .iter()
+            .find(|d| d.iter().any(|a| a.key == s))
+            .map_or(vec![s.to_string()], |d| {
+                d.iter()
+                    .map(|a| a.key.clone())
+                    .filter(|k| k != x || k == s)
+                    .collect()
+            }),
+    };
     let labels: Vec<String> = match series {
         None => vec!["all".to_string(); df.height()],
-        Some(s) => {
-            let group: Vec<String> = study
-                .dims
-                .iter()
-                .find(|d| d.iter().any(|a| a.key == s))
-                .map_or(vec![s.to_string()], |d| {
-                    d.iter().map(|a| a.key.clone()).collect()
-                });
+        Some(_) => {
             let columns: Vec<Vec<String>> = group
                 .iter()
                 .map(|k| strings(df, k))
