@@ -3,9 +3,10 @@
 //! - `paper-b1.0`, `paper-b0.6`, `paper-b0.2`: the paper's parameters and failure rules
 //!   ([`Scene::paper`]): point checks, s(L) at the element's size, the run ends at the first chip
 //!   at the minimum split size.
-//! - `calibrated-b1.0`, `calibrated-b0.6`, `calibrated-b0.2`: the same with the regularised
-//!   failure check and the refitted size–strength curve of the `calibration` study
-//!   (`studies/presets/calibrated.toml`, one file for all widths).
+//! - `calibrated-b1.0`, `calibrated-b0.6`, `calibrated-b0.2`: the same on mixed cells with the
+//!   regularised failure check, for the size–strength curve the `calibration` study fits
+//!   (`studies/presets/calibrated.toml`, one file for all widths; its rate stays at the paper
+//!   presets' 10 /m until that refit lands).
 //!
 //! The presets live in the harness as data, not in the solver: the solver's source fingerprint
 //! keys the case cache to the code, and a preset's values reach a case only through its resolved
