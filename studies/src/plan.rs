@@ -38,14 +38,18 @@ pub struct Estimate {
 /// element (the fine size, or finer with corner levels) stiffened by the bond penalty: `dt ≈ 0.5 h sf √ms / (c √(1 + p_b/E))` with
 /// `c = √(E/ρ)`. The factor 0.5 fits every committed report's `dt_s` within a few per cent.
 /// Triangulated cells (`crossed`, `mixed`) have a step 3.1 times shorter (the short bonds between
-/// a cell's triangles; `limit-load` measures 3.05–3.08 at densities 2 to 8).
+/// a cell's triangles; `limit-load` measures 3.05–3.08 at densities 2 to 8), and `1 − jitter`
+/// shorter again: a fan vertex moved by up to `jitter` of the half cell comes that much closer to
+/// a side.
 pub fn time_step(scene: &Scene) -> f64 {
     if let Some(dt) = scene.numerics.time_step {
         return dt;
     }
     let cells = match scene.mesh.cells {
         solver::Cells::Squares => 1.0,
-        solver::Cells::Crossed | solver::Cells::Mixed => 1.0 / 3.07,
+        solver::Cells::Crossed | solver::Cells::Mixed => {
+            (1.0 - scene.mesh.jitter.clamp(0.0, 0.9)) / 3.07
+        }
     };
     let h = cells * scene.quadtree().smallest_size();
     let c = (scene.material.young / scene.material.density).sqrt();
@@ -255,6 +259,28 @@ mod tests {
         let scene = Scene::preset("paper-b1.0").unwrap_or_default();
         let dt = time_step(&scene);
         assert!((dt / 1.432723664301496e-6 - 1.0).abs() < 0.1, "{dt}");
+    }
+
+    /// The estimate on jittered mixed cells is within 10% of the step the solver chose in the
+    /// committed `mesh-peak` report (B = 1 m, mixed cells, jitter 0.2, densities 5, 10 and 20:
+    /// 7.0076e-7, 3.5233e-7 and 1.7455e-7 s).
+    #[test]
+    fn time_step_matches_the_solver_on_jittered_mixed_cells() {
+        for (density, solver_dt) in [
+            (5.0, 7.007632979864621e-7),
+            (10.0, 3.523321543876572e-7),
+            (20.0, 1.7455467452883205e-7),
+        ] {
+            let mut scene = Scene::preset("paper-b1.0").unwrap_or_default();
+            scene.mesh.cells = solver::Cells::Mixed;
+            scene.mesh.jitter = 0.2;
+            scene.mesh.density = density;
+            let dt = time_step(&scene);
+            assert!(
+                (dt / solver_dt - 1.0).abs() < 0.1,
+                "density {density}: {dt}"
+            );
+        }
     }
 
     #[test]
