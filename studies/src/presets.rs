@@ -13,11 +13,16 @@
 //! scene, which its hash covers.
 
 use solver::Scene;
+use std::path::Path;
 
-/// The calibrated model's keys on top of [`Scene::paper`] (TOML, dotted keys).
+/// The calibrated model's keys on top of the scene defaults, which are the paper's (TOML, dotted
+/// keys).
 pub const CALIBRATED: &str = include_str!("../presets/calibrated.toml");
 
-/// Names of the presets.
+/// Where [`CALIBRATED`] lives, for its parse errors.
+const CALIBRATED_FILE: &str = "studies/presets/calibrated.toml";
+
+/// Names of the presets: the solver's `paper-b*` ([`Scene::PRESETS`]), then `calibrated-b*`.
 pub const PRESETS: [&str; 6] = [
     "paper-b1.0",
     "paper-b0.6",
@@ -29,22 +34,14 @@ pub const PRESETS: [&str; 6] = [
 
 /// The preset `name`, or `None` if there is no such preset.
 pub fn preset(name: &str) -> Option<Scene> {
-    let (family, width) = name.split_once("-b")?;
-    let width: f64 = match width {
-        "1.0" => 1.0,
-        "0.6" => 0.6,
-        "0.2" => 0.2,
-        _ => return None,
-    };
-    match family {
-        "paper" => Some(Scene::paper(width)),
-        "calibrated" => {
-            let mut scene: Scene = toml::from_str(CALIBRATED).ok()?;
-            scene.indenter.width = width;
-            Some(scene)
-        }
-        _ => None,
+    if let Some(scene) = Scene::preset(name) {
+        return Some(scene);
     }
+    // `calibrated-bW` exists for every width W the solver has a `paper-bW` preset of.
+    let paper = Scene::preset(&format!("paper-{}", name.strip_prefix("calibrated-")?))?;
+    let mut scene = crate::case::parse_scene(CALIBRATED, Path::new(CALIBRATED_FILE)).ok()?;
+    scene.indenter.width = paper.indenter.width;
+    Some(scene)
 }
 
 #[cfg(test)]
@@ -61,11 +58,13 @@ mod tests {
                 "{name}"
             );
         }
+        assert!(Scene::PRESETS.iter().all(|p| PRESETS.contains(p)));
         assert!(preset("paper-b0.5").is_none());
         assert!(preset("calibrated").is_none());
+        assert!(preset("calibrated-b0.5").is_none());
     }
 
-    /// The calibrated file sets only scene keys (it parses strictly) and differs from the paper's
+    /// The calibrated file sets only scene keys (it parses strictly and validates) and differs from the paper's
     /// scene in the failure check it regularises: a positive averaging length, the neighbourhood
     /// measure, and no first-chip stop; everything it does not name is the paper's.
     #[test]
