@@ -94,53 +94,6 @@ fn paper_scene_fragments_to_a_stop() {
     assert!(out.peak.pressure > 0.0);
 }
 
-/// The paper's scene on the continuum that can flow (mixed cells, jitter 0.2, logarithmic strain:
-/// see `limit-load`) with the size–strength curve at `rate` /m, run past the first element that
-/// reaches the minimum split size (`failure.stop_at_minimum = false`) to the collapse rule.
-fn on_mixed_cells(width: f64, rate: f64) -> Scene {
-    let mut s = Scene::paper(width);
-    s.mesh.cells = solver::Cells::Mixed;
-    s.mesh.jitter = 0.2;
-    s.numerics.strain = solver::StrainMeasure::Log;
-    s.failure.stop_at_minimum = false;
-    s.strength.curve = solver::strength::SizeStrength::Exponential {
-        l0: 0.32,
-        rate,
-        cap: 1000.0,
-    };
-    s.run.end_time = 0.45;
-    s
-}
-
-/// The paper's result (its Fig. 9): peak mean contact pressures of 42.5, 72.0 and 110 MPa for
-/// B = 1.0, 0.6 and 0.2 m, each within 10%, from one scene for all widths (`on_mixed_cells`),
-/// and the peak (the collapse) for B = 1 m at the paper's 0.3 s within 30%.
-#[test]
-#[ignore = "not reached: at 13 /m, the best rate measured on mixed cells, the peaks are 33.0, 42.2 and 47.8 MPa (-22%, -41%, -57%) with the first-chip stop (calibration); without it B = 1 m collapses at 0.274 s (-9%) at the same 33.0 MPa and B = 0.6 m had not collapsed after twice the computing time the stopped run took to its 0.225 s (not run to its end). B = 0.2 m alone runs over half an hour"]
-fn the_papers_three_peaks_within_ten_percent() {
-    let rate = 13.0;
-    for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
-        let out = Simulation::new(&on_mixed_cells(width, rate))
-            .unwrap()
-            .run(&mut Silent);
-        eprintln!(
-            "B = {width} m at rate {rate} /m: peak {:.2} MPa at {:.3} s ({:?}), paper {:.1} MPa",
-            out.peak.pressure / 1e6,
-            out.peak.time,
-            out.status,
-            paper / 1e6
-        );
-        assert!(
-            (out.peak.pressure / paper - 1.0).abs() < 0.10,
-            "B = {width} m: {} Pa against {paper} Pa",
-            out.peak.pressure
-        );
-        if width == 1.0 {
-            assert!(
-                (out.peak.time / 0.3 - 1.0).abs() < 0.30,
-                "{} s",
-                out.peak.time
-            );
-        }
-    }
-}
+// The paper's three peaks from the project's calibrated model are checked in
+// `studies/tests/paper.rs`, which runs the `calibrated-b*` presets themselves (the harness holds
+// them as data: `studies/presets/calibrated.toml`).

@@ -267,9 +267,10 @@ impl CaseDir {
     }
 
     /// The cached summary of `spec`, if the folder holds a complete run of it: `summary.json`
-    /// with its hash, `history.csv`, at least `frames` frames, and the final frame if
-    /// `final_frame` (unless the case diverged, which takes none).
-    pub fn cached(&self, spec: &CaseSpec, frames: usize, final_frame: bool) -> Option<Summary> {
+    /// with its hash, `history.csv`, a frame for each of `frame_times` the run reached (a run
+    /// that stopped before a frame time cannot take it, and a rerun would stop there again), and
+    /// the final frame if `final_frame` (unless the case diverged, which takes none).
+    pub fn cached(&self, spec: &CaseSpec, frame_times: &[f64], final_frame: bool) -> Option<Summary> {
         let summary = self.read_summary()?;
         if summary.case.as_ref()?.hash != spec.hash || !self.path.join("history.csv").is_file() {
             return None;
@@ -278,8 +279,13 @@ impl CaseDir {
         let has_final = json
             .iter()
             .any(|p| p.file_stem().is_some_and(|s| s == "frame_final"));
+        let timed = json.len() - usize::from(has_final);
+        let reached = frame_times
+            .iter()
+            .filter(|&&t| t < summary.last.time)
+            .count();
         let final_missing = final_frame && summary.status != Status::Diverged && !has_final;
-        if json.len() < frames || final_missing {
+        if timed < reached || final_missing {
             return None;
         }
         Some(summary)

@@ -4,9 +4,9 @@
 //!   ([`Scene::paper`]): point checks, s(L) at the element's size, the run ends at the first chip
 //!   at the minimum split size.
 //! - `calibrated-b1.0`, `calibrated-b0.6`, `calibrated-b0.2`: the same on mixed cells with the
-//!   regularised failure check, for the size–strength curve the `calibration` study fits
-//!   (`studies/presets/calibrated.toml`, one file for all widths; its rate stays at the paper
-//!   presets' 10 /m until that refit lands).
+//!   regularised failure check and the paper's stop at the minimum split size, with the
+//!   size–strength curve's rate the `calibration` study fits (`studies/presets/calibrated.toml`,
+//!   one file for all widths).
 //!
 //! The presets live in the harness as data, not in the solver: the solver's source fingerprint
 //! keys the case cache to the code, and a preset's values reach a case only through its resolved
@@ -64,15 +64,16 @@ mod tests {
         assert!(preset("calibrated-b0.5").is_none());
     }
 
-    /// The calibrated file sets only scene keys (it parses strictly and validates) and differs from the paper's
-    /// scene in the failure check it regularises: a positive averaging length, the neighbourhood
-    /// measure, and no first-chip stop; everything it does not name is the paper's.
+    /// The calibrated file sets only scene keys (it parses strictly and validates) and differs from
+    /// the paper's scene in the failure check it regularises: a positive averaging length and the
+    /// neighbourhood measure, with the paper's stop at the minimum split size kept; everything it
+    /// does not name is the paper's.
     #[test]
     fn calibrated_is_the_paper_with_the_regularised_check() {
         let (paper, calibrated) = (Scene::paper(1.0), preset("calibrated-b1.0"));
         let calibrated = calibrated.unwrap_or_else(|| panic!("calibrated-b1.0"));
         assert!(calibrated.failure.averaging_length > 0.0);
-        assert!(!calibrated.failure.stop_at_minimum);
+        assert!(calibrated.failure.stop_at_minimum);
         assert_eq!(
             calibrated.strength.measure,
             solver::strength::SizeMeasure::Neighbourhood

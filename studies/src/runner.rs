@@ -166,9 +166,9 @@ pub fn cached(cases: &[CaseSpec], out: &Path, options: &RunOptions) -> Vec<bool>
     cases
         .iter()
         .map(|spec| {
-            let frames = scene_to_run(spec, options.frames).run.frames.len();
+            let frames = scene_to_run(spec, options.frames).run.frames;
             CaseDir::of(out, spec)
-                .cached(spec, frames, options.final_frame)
+                .cached(spec, &frames, options.final_frame)
                 .is_some()
         })
         .collect()
@@ -200,9 +200,9 @@ pub fn run_cases(
     let mut todo = Vec::new();
     for (k, spec) in cases.iter().enumerate() {
         let dir = CaseDir::of(out, spec);
-        let frames = scene_to_run(spec, options.frames).run.frames.len();
+        let frames = scene_to_run(spec, options.frames).run.frames;
         match (!options.force)
-            .then(|| dir.cached(spec, frames, options.final_frame))
+            .then(|| dir.cached(spec, &frames, options.final_frame))
             .flatten()
         {
             Some(summary) => put(&slots[k], CaseResult::ran(spec, dir, summary, true)),

@@ -149,6 +149,38 @@ fn diverged_case_is_a_row_not_an_abort() {
     }
 }
 
+/// A case that ends before one of its frame times (here it diverges) cannot take that frame, and
+/// a rerun would end there again: the second run takes both cases from the cache and computes
+/// nothing, while the finished case still has every frame it was asked for.
+#[test]
+fn a_case_that_ends_before_a_frame_time_is_cached() {
+    let out = tempdir("early-end");
+    let study = small(
+        r#"
+        [scene]
+        layer = { thickness = 15.0, half_width = 15.0 }
+        mesh.density = 3
+        run = { end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0, frames = [0.002, 0.0095] }
+        [axes]
+        numerics.safety_factor = [0.8, 1.5]
+        "#,
+    );
+    let cases = study.expand().unwrap();
+    let first = run_study(&study, &cases, &out, &options(2)).unwrap();
+    assert_eq!(first.computed, 2);
+    let early = &first.results[1];
+    assert_eq!(early.status.to_string(), "diverged");
+    assert!(early.summary.as_ref().unwrap().last.time < 0.0095);
+    let again = run_study(&study, &cases, &out, &options(2)).unwrap();
+    assert_eq!((again.computed, again.cached), (0, 2));
+    let frames = std::fs::read_dir(out.join("cases").join(&cases[0].id).join("frames"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .count();
+    assert_eq!(frames, 2);
+}
+
 /// results.parquet and results.csv read back as the same table.
 #[test]
 fn parquet_and_csv_hold_the_results_table() {
