@@ -12,7 +12,7 @@ use studies::presets::preset;
 /// presets), and the end of the B = 1 m run (the paper's stop at the minimum split size) at the
 /// paper's 0.3 s within 30%.
 #[test]
-#[ignore = "GAP"]
+#[ignore = "not reached: the calibrated presets (rate 8 /m) give 36.1, 43.7 and 47.5 MPa (-15%, -39%, -57%; calibration, size-effect), B = 1 m ending at 0.294 s (-2%); the averaged corner check scales the onset at most as B^-1/2, and from 10 /m on a coarse far-field element at base strength stops B = 1 m first (see the calibration findings). About 17 minutes of one core"]
 fn the_papers_three_peaks_within_ten_percent() {
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
         let scene = preset(&format!("calibrated-b{width:.1}")).expect("a calibrated preset");
