@@ -270,7 +270,12 @@ impl CaseDir {
     /// with its hash, `history.csv`, a frame for each of `frame_times` the run reached (a run
     /// that stopped before a frame time cannot take it, and a rerun would stop there again), and
     /// the final frame if `final_frame` (unless the case diverged, which takes none).
-    pub fn cached(&self, spec: &CaseSpec, frame_times: &[f64], final_frame: bool) -> Option<Summary> {
+    pub fn cached(
+        &self,
+        spec: &CaseSpec,
+        frame_times: &[f64],
+        final_frame: bool,
+    ) -> Option<Summary> {
         let summary = self.read_summary()?;
         if summary.case.as_ref()?.hash != spec.hash || !self.path.join("history.csv").is_file() {
             return None;
