@@ -112,6 +112,8 @@ fn quoted(study: &str) -> &'static [f64] {
         "calibration" => &[0.4, 0.8, 7.4, 45.2, 2.5, 3.4],
         // The lock factors asserted in solver/tests/bearing.rs.
         "speed-accuracy" => &[2.5, 3.4],
+        // The fracture issue's targets: each peak within 10%, the size exponent within 0.05.
+        "size-effect" => &[10.0, 0.05],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
