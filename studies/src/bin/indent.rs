@@ -207,7 +207,7 @@ struct ListArgs {}
 struct RunArgs {
     /// Scene file (TOML; every key optional, defaults are the paper's parameters).
     scene: Option<PathBuf>,
-    /// Start from a preset instead of a file (paper-b1.0, paper-b0.6, paper-b0.2).
+    /// Start from a preset instead of a file (`indent list`: paper-b*, calibrated-b*).
     #[arg(long, conflicts_with = "scene")]
     preset: Option<String>,
     /// Output folder (default: out/<scene or preset name>).
