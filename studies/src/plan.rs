@@ -252,33 +252,39 @@ pub fn human_seconds(s: f64) -> String {
 mod tests {
     use super::*;
 
-    /// The time-step estimate is within 10% of the step the solver chose in the committed
-    /// `size-effect` report (B = 1 m, density 10, safety 0.8, penalty 50: 1.4327e-6 s).
+    /// The step the solver itself chooses for `scene` (power iteration on the assembled system).
+    fn solver_step(scene: &Scene) -> f64 {
+        match solver::Simulation::new(scene) {
+            Ok(mut sim) => sim.system_mut().time_step(),
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The time-step estimate is within 10% of the step the solver chooses for the paper's
+    /// preset (B = 1 m, squares at density 10, safety 0.8, penalty 50).
     #[test]
     fn time_step_matches_the_solver() {
         let scene = Scene::preset("paper-b1.0").unwrap_or_default();
-        let dt = time_step(&scene);
-        assert!((dt / 1.432723664301496e-6 - 1.0).abs() < 0.1, "{dt}");
+        let (dt, solver_dt) = (time_step(&scene), solver_step(&scene));
+        assert!(
+            (dt / solver_dt - 1.0).abs() < 0.1,
+            "{dt} against {solver_dt}"
+        );
     }
 
-    /// The estimate on jittered mixed cells is within 10% of the step the solver chose in the
-    /// committed `mesh-peak` report (B = 1 m, mixed cells, jitter 0.2, densities 5, 10 and 20:
-    /// 7.0076e-7, 3.5233e-7 and 1.7455e-7 s).
+    /// The estimate on jittered mixed cells is within 10% of the step the solver chooses for
+    /// them (B = 1 m, mixed cells, jitter 0.2, densities 5, 10 and 20, as in `mesh-peak`).
     #[test]
     fn time_step_matches_the_solver_on_jittered_mixed_cells() {
-        for (density, solver_dt) in [
-            (5.0, 7.007632979864621e-7),
-            (10.0, 3.523321543876572e-7),
-            (20.0, 1.7455467452883205e-7),
-        ] {
+        for density in [5.0, 10.0, 20.0] {
             let mut scene = Scene::preset("paper-b1.0").unwrap_or_default();
             scene.mesh.cells = solver::Cells::Mixed;
             scene.mesh.jitter = 0.2;
             scene.mesh.density = density;
-            let dt = time_step(&scene);
+            let (dt, solver_dt) = (time_step(&scene), solver_step(&scene));
             assert!(
                 (dt / solver_dt - 1.0).abs() < 0.1,
-                "density {density}: {dt}"
+                "density {density}: {dt} against {solver_dt}"
             );
         }
     }

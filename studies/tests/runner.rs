@@ -111,21 +111,27 @@ fn results_table_is_identical_with_one_and_two_jobs() {
     assert_eq!(one.lines().count(), 5, "{one}");
 }
 
+/// Two small cases, the second with a time step 1.5 times the critical one (it diverges);
+/// `run_extra` is appended inside the `run` table.
+fn diverging(run_extra: &str) -> String {
+    format!(
+        r#"
+        [scene]
+        layer = {{ thickness = 15.0, half_width = 15.0 }}
+        mesh.density = 3
+        run = {{ end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0{run_extra} }}
+        [axes]
+        numerics.safety_factor = [0.8, 1.5]
+        "#
+    )
+}
+
 /// A case that blows up (a time step 1.5 times the critical one) is a row with status
 /// `diverged`; the other cases finish, and the results and report are still written.
 #[test]
 fn diverged_case_is_a_row_not_an_abort() {
     let out = tempdir("diverge");
-    let study = small(
-        r#"
-        [scene]
-        layer = { thickness = 15.0, half_width = 15.0 }
-        mesh.density = 3
-        run = { end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0 }
-        [axes]
-        numerics.safety_factor = [0.8, 1.5]
-        "#,
-    );
+    let study = small(&diverging(""));
     let cases = study.expand().unwrap();
     let run = run_study(&study, &cases, &out, &options(2)).unwrap();
     let statuses: Vec<String> = run.results.iter().map(|r| r.status.to_string()).collect();
@@ -155,16 +161,7 @@ fn diverged_case_is_a_row_not_an_abort() {
 #[test]
 fn a_case_that_ends_before_a_frame_time_is_cached() {
     let out = tempdir("early-end");
-    let study = small(
-        r#"
-        [scene]
-        layer = { thickness = 15.0, half_width = 15.0 }
-        mesh.density = 3
-        run = { end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0, frames = [0.002, 0.0095] }
-        [axes]
-        numerics.safety_factor = [0.8, 1.5]
-        "#,
-    );
+    let study = small(&diverging(", frames = [0.002, 0.0095]"));
     let cases = study.expand().unwrap();
     let first = run_study(&study, &cases, &out, &options(2)).unwrap();
     assert_eq!(first.computed, 2);
