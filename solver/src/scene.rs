@@ -312,6 +312,12 @@ impl Scene {
             .curve
             .validate()
             .map_err(|e| e.within("strength.curve"))?;
+        check(
+            "strength.contact_fraction",
+            self.strength.contact_fraction,
+            |v| v > 0.0,
+            "a positive fraction of indenter.width",
+        )?;
         if self.strength.measure == crate::strength::SizeMeasure::Neighbourhood {
             check(
                 "failure.averaging_length",

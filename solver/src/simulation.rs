@@ -10,6 +10,7 @@ use crate::mesh::quadtree_layer;
 use crate::observer::{Frame, HistoryRow, Observer};
 use crate::scene::{Cells, FarSide, Scene};
 use crate::status::{Halt, Status};
+use crate::strength::SizeEffect;
 use crate::system::System;
 use crate::validate::InvalidField;
 use serde::{Deserialize, Serialize};
@@ -136,11 +137,11 @@ impl Simulation {
             system.set_plasticity(Some(scene.plastic));
         }
         if scene.model.failure {
-            system.enable_failure(
-                scene.failure,
-                scene.peak_strengths(),
-                scene.strength.clone(),
-            );
+            let size_effect = SizeEffect {
+                contact_width: scene.indenter.width,
+                ..scene.strength.clone()
+            };
+            system.enable_failure(scene.failure, scene.peak_strengths(), size_effect);
         }
         Ok(Self {
             scene: scene.clone(),

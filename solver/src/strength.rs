@@ -42,11 +42,10 @@ pub enum SizeStrength {
 }
 
 impl Default for SizeStrength {
-    /// The paper's shape, calibrated by the `calibration` study: exponential below 0.32 m at rate
-    /// 10 /m, no cap in effect (s(0) = 24.5). Of the rates 4, 7, 10 and 13 /m it has the smallest
-    /// root-mean-square log error against the paper's three peaks (1.92) among those that run all
-    /// three widths to collapse without diverging; the model still falls short of the paper by a
-    /// factor 5–7 (see `reports/calibration/summary.md` for why).
+    /// The paper's shape (exponential below 0.32 m) at rate 10 /m, no cap in effect
+    /// (s(0) = 24.5): the curve of the `paper-b*` presets, with the paper's point check on element
+    /// sizes. The project's calibrated model sets its own curve and size measure
+    /// (`studies/presets/calibrated.toml`, fitted by the `calibration` study).
     fn default() -> Self {
         SizeStrength::Exponential {
             l0: 0.32,
@@ -150,16 +149,50 @@ pub enum SizeMeasure {
     /// resolved continuum, the element where elements are larger than the averaging length, the
     /// whole piece for a smaller fragment.
     Neighbourhood,
+    /// A fixed fraction of the indenter's width, the same for every element: the size of the
+    /// loaded volume rather than of a piece of the mesh (the paper's reading of its own result:
+    /// "as a result of the smaller volume which undergoes fragmentation, relatively fewer defects
+    /// which influence strength are believed to exist in the loaded area"; the nominal contact
+    /// size of ice engineering's pressure–area curves): `L = max(contact_fraction ×
+    /// indenter.width, failure.averaging_length)`. The floor: the averaged check does not resolve
+    /// a loaded volume smaller than its length, and size-effect laws level off at sizes of the
+    /// order of the material's length (Bažant's `σ_N = B f_t (1 + D/D0)^-½` tends to a constant
+    /// as `D → 0`).
+    Contact,
 }
 
 /// The size effect of a scene.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SizeEffect {
     /// The curve.
     pub curve: SizeStrength,
     /// The size measure.
     pub measure: SizeMeasure,
+    /// `L / B` for the contact measure (unused by the others).
+    pub contact_fraction: Real,
+    /// The indenter width `B` (m) the contact measure scales: set from the scene's indenter when
+    /// the simulation is built, not read from input.
+    #[serde(skip)]
+    pub contact_width: Real,
+}
+
+impl Default for SizeEffect {
+    fn default() -> Self {
+        Self {
+            curve: SizeStrength::default(),
+            measure: SizeMeasure::default(),
+            contact_fraction: 1.0,
+            contact_width: 0.0,
+        }
+    }
+}
+
+impl SizeEffect {
+    /// The size the contact measure gives every element, m.
+    pub fn contact_size(&self) -> Real {
+        self.contact_fraction * self.contact_width
+    }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use solver::fracture::{FailureParams, MeshLine, PeakStrengths, SplitMode, SplitR
 use solver::geometry;
 use solver::math::{Real, Vec2, mat2, vec2};
 use solver::mesh;
-use solver::strength::{SizeEffect, SizeStrength};
+use solver::strength::{SizeEffect, SizeMeasure, SizeStrength};
 use solver::{BondParams, BondState, Damping, Elastic, IntegratorParams, System};
 use std::collections::HashMap;
 
@@ -333,14 +333,15 @@ fn averaged_check_breaks_a_bond_at_the_tensile_strength() {
 
 /// A 1 m × 1 m block of 4 × 4 squares on a roller, loaded by equal downward forces at the top
 /// mid-points of its top row, ramped slowly under damping (uniaxial compression); bonds are
-/// checked too. Returns the applied pressure at the step of the first split, Pa.
-fn first_split_in_compression(averaging_length: Real) -> Real {
+/// checked too, with `size_effect`; the ramp reaches twice the size-scaled unconfined strength in
+/// 0.2 s. Returns the applied pressure at the step of the first split, Pa.
+fn first_split_in_compression(averaging_length: Real, size_effect: SizeEffect, s: Real) -> Real {
     let mut sys = damped_on_roller(&mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 4, 4));
     let params = FailureParams {
         averaging_length,
         ..FailureParams::default()
     };
-    sys.enable_failure(params, ICE, no_size_effect());
+    sys.enable_failure(params, ICE, size_effect);
     let top: Vec<usize> = (0..sys.elements().len())
         .filter(|&i| sys.elements().ref_centroid[i].y > 0.75)
         .collect();
@@ -354,7 +355,7 @@ fn first_split_in_compression(averaging_length: Real) -> Real {
     }
     let n = sys.elements().len();
     let dt = sys.time_step();
-    let (ramp, target) = (0.2, 2.0 * ICE.ucs());
+    let (ramp, target) = (0.2, 2.0 * s * ICE.ucs());
     let mut step = 0u64;
     loop {
         let p = target * (step as Real * dt / ramp);
@@ -379,7 +380,7 @@ fn first_split_in_compression(averaging_length: Real) -> Real {
 #[test]
 fn averaged_check_splits_at_the_unconfined_strength() {
     for length in [0.0, 0.6] {
-        let p = first_split_in_compression(length);
+        let p = first_split_in_compression(length, no_size_effect(), 1.0);
         eprintln!(
             "averaging length {length} m: first split at {:.4} MPa (S = {:.4} MPa)",
             p / 1e6,
@@ -387,6 +388,41 @@ fn averaged_check_splits_at_the_unconfined_strength() {
         );
         assert!(
             (p / ICE.ucs() - 1.0).abs() < 0.01,
+            "ℓ = {length}: split at {p}"
+        );
+    }
+}
+
+/// The contact size measure: every element's strength is scaled by `s(max(κB, ℓ))`, whatever its
+/// own size. The block of [`first_split_in_compression`] (elements 0.25 m, whose own `s` would be
+/// exp(6.67 · 0.07) = 1.60) with `κB = 0.126 × 0.6 m = 0.0756 m` splits, with the point check
+/// (ℓ = 0), at `s(0.0756) S = exp(6.67 (0.32 − 0.0756)) × 5.196 = 5.11 × 5.196 = 26.5 MPa`; with
+/// the average over ℓ = 0.6 m the size is floored at ℓ, above L0, so it splits at `S = 5.196 MPa`.
+/// Each within 1% (the ramp is scaled with the strength, so its lag is the unscaled test's 0.2%).
+#[test]
+fn contact_measure_scales_every_element_by_the_loaded_size() {
+    let curve = SizeStrength::Exponential {
+        l0: 0.32,
+        rate: 6.67,
+        cap: 1000.0,
+    };
+    let size_effect = SizeEffect {
+        curve: curve.clone(),
+        measure: SizeMeasure::Contact,
+        contact_fraction: 0.126,
+        contact_width: 0.6,
+    };
+    let s_point = curve.factor(0.126 * 0.6);
+    assert!((s_point - (6.67f64 * (0.32 - 0.0756)).exp()).abs() < 1e-9);
+    for (length, s) in [(0.0, s_point), (0.6, 1.0)] {
+        let p = first_split_in_compression(length, size_effect.clone(), s);
+        eprintln!(
+            "contact measure, averaging length {length} m: first split at {:.3} MPa (s S = {:.3} MPa)",
+            p / 1e6,
+            s * ICE.ucs() / 1e6
+        );
+        assert!(
+            (p / (s * ICE.ucs()) - 1.0).abs() < 0.01,
             "ℓ = {length}: split at {p}"
         );
     }

@@ -27,6 +27,10 @@ pub const BUILTIN: &[Builtin] = &[
         text: include_str!("../defs/calibration.toml"),
     },
     Builtin {
+        name: "calibration-fraction",
+        text: include_str!("../defs/calibration-fraction.toml"),
+    },
+    Builtin {
         name: "length-scale",
         text: include_str!("../defs/length-scale.toml"),
     },

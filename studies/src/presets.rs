@@ -4,9 +4,10 @@
 //!   ([`Scene::paper`]): point checks, s(L) at the element's size, the run ends at the first chip
 //!   at the minimum split size.
 //! - `calibrated-b1.0`, `calibrated-b0.6`, `calibrated-b0.2`: the same on mixed cells with the
-//!   regularised failure check and the paper's stop at the minimum split size, with the
-//!   size–strength curve's rate the `calibration` study fits (`studies/presets/calibrated.toml`,
-//!   one file for all widths).
+//!   failure check on averaged stress, s(L) at a fixed fraction of the indenter's width (the
+//!   contact measure) and the paper's stop at the minimum split size; the curve's rate and the
+//!   fraction are what `calibration` and `calibration-fraction` fit
+//!   (`studies/presets/calibrated.toml`, one file for all widths).
 //!
 //! The presets live in the harness as data, not in the solver: the solver's source fingerprint
 //! keys the case cache to the code, and a preset's values reach a case only through its resolved
@@ -66,8 +67,8 @@ mod tests {
 
     /// The calibrated file sets only scene keys (it parses strictly and validates) and differs from
     /// the paper's scene in the failure check it regularises: a positive averaging length and the
-    /// neighbourhood measure, with the paper's stop at the minimum split size kept; everything it
-    /// does not name is the paper's.
+    /// contact size measure (s(L) at a fraction of the indenter's width, not at a mesh size), with
+    /// the paper's stop at the minimum split size kept; everything it does not name is the paper's.
     #[test]
     fn calibrated_is_the_paper_with_the_regularised_check() {
         let (paper, calibrated) = (Scene::paper(1.0), preset("calibrated-b1.0"));
@@ -76,8 +77,9 @@ mod tests {
         assert!(calibrated.failure.stop_at_minimum);
         assert_eq!(
             calibrated.strength.measure,
-            solver::strength::SizeMeasure::Neighbourhood
+            solver::strength::SizeMeasure::Contact
         );
+        assert!(calibrated.strength.contact_fraction > 0.0);
         assert_eq!(calibrated.material, paper.material);
         assert_eq!(calibrated.plastic, paper.plastic);
         assert_eq!(calibrated.layer, paper.layer);

@@ -228,7 +228,8 @@ fn empty_axes_and_zip_mismatch_are_errors() {
 }
 
 /// Negative and NaN values are rejected with the case and the field that is out of range; so is
-/// the neighbourhood size measure without an averaging length.
+/// the neighbourhood size measure without an averaging length, and a contact fraction that is not
+/// positive.
 #[test]
 fn negative_and_nan_values_are_errors() {
     let e = err("[axes]\nindenter.width = [1.0, -0.6]\n");
@@ -248,6 +249,8 @@ fn negative_and_nan_values_are_errors() {
         e.contains("`failure.averaging_length` = 0") && e.contains("neighbourhood"),
         "{e}"
     );
+    let e = err("[axes]\nstrength.contact_fraction = [0.1, -0.2]\n");
+    assert!(e.contains("`strength.contact_fraction` = -0.2"), "{e}");
 }
 
 /// Every built-in study parses and expands, and its ids are unique.

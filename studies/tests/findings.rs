@@ -107,9 +107,11 @@ const INPUTS: [f64; 8] = [42.5, 72.0, 110.0, 0.3, 0.32, 0.5, 1.5, 60.0];
 /// Numbers a study's findings quote that are neither its results nor its inputs above, with why.
 fn quoted(study: &str) -> &'static [f64] {
     match study {
-        // The graded mesh's coarse element sizes (m), the rate of a run outside the grid,
-        // c·N_c = 45.2 MPa (from c and φ) and the lock factors asserted in solver/tests/bearing.rs.
-        "calibration" => &[0.4, 0.8, 7.4, 45.2, 2.5, 3.4],
+        // The fracture issue's 10% target on each peak, and the 5% bound on the kinetic energy
+        // that quasi-static explicit runs are held to.
+        "calibration" => &[10.0, 5.0],
+        // The fracture issue's 10% target.
+        "calibration-fraction" => &[10.0],
         // The lock factors asserted in solver/tests/bearing.rs.
         "speed-accuracy" => &[2.5, 3.4],
         // The fracture issue's targets: each peak within 10%, the size exponent within 0.05.

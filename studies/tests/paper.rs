@@ -4,16 +4,19 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::Simulation;
+use solver::math::Real;
 use solver::observer::Silent;
 use studies::presets::preset;
 
 /// The paper's result (its Fig. 9): peak mean contact pressures of 42.5, 72.0 and 110 MPa for
 /// B = 1.0, 0.6 and 0.2 m, each within 10%, from one model for all widths (the `calibrated-b*`
-/// presets), and the end of the B = 1 m run (the paper's stop at the minimum split size) at the
-/// paper's 0.3 s within 30%.
+/// presets); the end of the B = 1 m run (the paper's stop at the minimum split size) at the
+/// paper's 0.3 s within 30%; and the size exponent n of `p ∝ A^n` (least squares over the three
+/// contact areas, 1 m wide) within 0.05 of the paper's −0.56.
 #[test]
-#[ignore = "not reached: the calibrated presets (rate 8 /m) give 36.1, 43.7 and 47.5 MPa (-15%, -39%, -57%; calibration, size-effect), B = 1 m ending at 0.294 s (-2%); the averaged corner check scales the onset at most as B^-1/2, and from 10 /m on a coarse far-field element at base strength stops B = 1 m first (see the calibration findings). About 17 minutes of one core"]
+#[ignore = "not reached: the calibrated presets (s(L) at the loaded size max(0.16 B, 0.1 m), rate 7.5 /m) give 44.5, 77.4 and 123.2 MPa (+5%, +7%, +12%; calibration), B = 1 m ending at 0.368 s (+23%), size exponent -0.60 (within 0.05); B = 0.2 m jumps from 86.9 MPa (-21%) at 7.25 /m to 123.2 MPa at 7.5 /m, so no rate of the grid has all three within 10%. About 40 minutes of one core"]
 fn the_papers_three_peaks_within_ten_percent() {
+    let mut points = Vec::new();
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
         let scene = preset(&format!("calibrated-b{width:.1}")).expect("a calibrated preset");
         let out = Simulation::new(&scene).unwrap().run(&mut Silent);
@@ -36,5 +39,15 @@ fn the_papers_three_peaks_within_ten_percent() {
                 out.peak.time
             );
         }
+        points.push((Real::ln(width), out.peak.pressure.ln()));
     }
+    let n = points.len() as Real;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<Real>() / n,
+        points.iter().map(|p| p.1).sum::<Real>() / n,
+    );
+    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<Real>()
+        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<Real>();
+    eprintln!("size exponent {slope:.3} (paper -0.56)");
+    assert!((slope + 0.56).abs() < 0.05, "exponent {slope}");
 }

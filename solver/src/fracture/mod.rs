@@ -215,6 +215,8 @@ impl Failure {
                 }
                 (0..n).map(|i| area[id[i] as usize].sqrt()).collect()
             }
+            // Not below the averaging length: the check does not resolve a smaller volume.
+            (SizeMeasure::Contact, _) => vec![self.size_effect.contact_size().max(length); n],
         };
         for (i, l) in lengths.iter().enumerate() {
             elements.size_factor[i] = self.size_effect.curve.factor(*l);
