@@ -115,8 +115,9 @@ fn quoted(study: &str) -> &'static [f64] {
         // The lock factors asserted in solver/tests/bearing.rs.
         "speed-accuracy" => &[2.5, 3.4],
         // The fracture issue's targets (each peak within 10%, the size exponent within 0.05) and
-        // the rate of `calibration` just below B = 0.2 m's jump.
-        "size-effect" => &[10.0, 0.05, 7.25],
+        // the rates of `calibration` either side of the preset's (7.25 below B = 0.2 m's jump,
+        // 7.5 above it).
+        "size-effect" => &[10.0, 0.05, 7.25, 7.5],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
