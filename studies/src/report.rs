@@ -11,9 +11,11 @@ use crate::figures::{self, Context as FigureContext};
 use crate::markdown::{Fmt, markdown_table};
 use crate::results::{self, f64s, strings};
 use crate::runner::StudyRun;
+use crate::status::CaseStatus;
 use crate::study::StudyDef;
 use anyhow::{Context, Result};
 use polars::prelude::*;
+use solver::Status;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -191,19 +193,7 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
         ("wall_s", "wall (s)", Fmt::Fixed(2)),
     ]);
     md.push_str(&markdown_table(df, &cols)?);
-    let rising = strings(df, "peak_at_end")?
-        .iter()
-        .filter(|s| *s == "true")
-        .count();
-    if rising > 0 {
-        let _ = writeln!(
-            md,
-            "\nIn {rising} of {} cases the pressure was still rising when the run ended (\"still \
-             rising\": the peak lies in the last output interval), so their \"peak\" is the \
-             pressure at the end time, not a failure load.",
-            df.height()
-        );
-    }
+    md.push_str(&rising_note(df)?);
     let failed: Vec<String> = strings(df, "reason")?
         .into_iter()
         .zip(strings(df, "id")?)
@@ -224,5 +214,76 @@ pub fn default_dir(builtin_as_defined: bool, name: &str, out: &Path) -> PathBuf 
         PathBuf::from("reports").join(name)
     } else {
         out.join("report")
+    }
+}
+
+/// What "still rising" means for the cases it marks, by how each ended: at the end time the
+/// "peak" is the pressure then, not a failure load; at the paper's stop (degenerate) it is the
+/// pressure at the failure event the model defines; at a divergence it is no result. Empty when
+/// no case is marked.
+fn rising_note(df: &DataFrame) -> Result<String> {
+    let rising: Vec<CaseStatus> = results::statuses(df)?
+        .into_iter()
+        .zip(strings(df, "peak_at_end")?)
+        .filter(|(_, flag)| flag == "true")
+        .map(|(status, _)| status)
+        .collect();
+    let count = |pick: fn(&CaseStatus) -> bool| rising.iter().filter(|s| pick(s)).count();
+    let total = df.height();
+    let at_end = count(|s| *s == CaseStatus::Ran(Status::Finished));
+    let at_stop = count(|s| *s == CaseStatus::Ran(Status::Degenerate));
+    let failed = count(|s| s.failed());
+    let mut md = String::new();
+    if at_end > 0 {
+        let _ = writeln!(
+            md,
+            "\nIn {at_end} of {total} cases the pressure was still rising when the run ended (\"still \
+             rising\": the peak lies in the last output interval), so their \"peak\" is the \
+             pressure at the end time, not a failure load."
+        );
+    }
+    if at_stop > 0 {
+        let _ = writeln!(
+            md,
+            "\nIn {at_stop} of {total} cases the run stopped with the pressure still rising (\"still \
+             rising\": the peak lies in the last output interval): an element met a split \
+             criterion at the minimum split size, the paper's stop (\"elements with near-zero area \
+             signalling global failure\"), so their peak is the pressure at that failure event, \
+             not a maximum the pressure turned back from."
+        );
+    }
+    if failed > 0 {
+        let _ = writeln!(
+            md,
+            "\nIn {failed} of {total} cases the pressure was still rising when the run diverged \
+             or could not go on: their \"peak\" is no result."
+        );
+    }
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The note names each kind of "still rising" case with its count: a finished case's peak is
+    /// its end-time pressure, a degenerate one's the pressure at the paper's stop, a diverged
+    /// one's no result; cases not marked are not counted, and no marked case gives no note.
+    #[test]
+    fn rising_note_tells_end_time_from_stop_from_divergence() {
+        let df = df!(
+            "status" => ["finished", "finished", "degenerate", "degenerate", "diverged", "collapsed"],
+            "peak_at_end" => [true, false, true, true, true, false],
+        )
+        .unwrap();
+        let note = rising_note(&df).unwrap();
+        assert!(note.contains("In 1 of 6 cases the pressure was still rising when the run ended"));
+        assert!(note.contains("In 2 of 6 cases the run stopped with the pressure still rising"));
+        assert!(
+            note.contains("In 1 of 6 cases the pressure was still rising when the run diverged")
+        );
+        let none =
+            df!("status" => ["finished", "collapsed"], "peak_at_end" => [false, false]).unwrap();
+        assert_eq!(rising_note(&none).unwrap(), "");
     }
 }

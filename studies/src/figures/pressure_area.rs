@@ -181,11 +181,14 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
             let _ = writeln!(md, "\nOne width only: no power-law fit.\n");
         }
     }
+    // Every case still rising at its end: the points are the pressure at the end time, or at the
+    // paper's stop when every case ended there (the failure event the model defines).
     let rising = strings(df, "peak_at_end")?.iter().all(|s| s == "true");
-    let label = if rising {
-        "model: p at the end time (still rising)"
-    } else {
-        "model: peak p"
+    let stopped = strings(df, "status")?.iter().all(|s| s == "degenerate");
+    let label = match (rising, stopped) {
+        (true, true) => "model: p at the paper's stop",
+        (true, false) => "model: p at the end time (still rising)",
+        (false, _) => "model: peak p",
     };
     let svg = render(
         &t,
