@@ -6,10 +6,12 @@ use super::plot::{SIZE, TITLE, err, legend, log_log_mesh, log_range, rgb};
 use super::{Context, Section};
 use crate::markdown::{Fmt, markdown_table};
 use crate::reference::{self, PAPER, iso19906, masterson, paper_table};
-use crate::results::{f64s, strings};
+use crate::results::{f64s, statuses, strings};
+use crate::status::CaseStatus;
 use anyhow::Result;
 use plotters::prelude::*;
 use polars::prelude::*;
+use solver::Status;
 use std::fmt::Write as _;
 
 /// Draws the model's points (`area_m2`, `p_model_mpa` of `table`) with the references.
@@ -184,7 +186,9 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     // Every case still rising at its end: the points are the pressure at the end time, or at the
     // paper's stop when every case ended there (the failure event the model defines).
     let rising = strings(df, "peak_at_end")?.iter().all(|s| s == "true");
-    let stopped = strings(df, "status")?.iter().all(|s| s == "degenerate");
+    let stopped = statuses(df)?
+        .iter()
+        .all(|s| *s == CaseStatus::Ran(Status::Degenerate));
     let label = match (rising, stopped) {
         (true, true) => "model: p at the paper's stop",
         (true, false) => "model: p at the end time (still rising)",
