@@ -228,14 +228,36 @@ pub(super) fn section(cx: &Context, x: &str, series: Option<&str>) -> Result<Sec
     let mut md = format!(
         "## Peak pressure against `{x}`\n\nPeak pressure (MPa) by `{x}` (rows){}, and in \
          brackets its change from the largest `{x}`{}.\n\n",
-        series.map_or(String::new(), |s| format!(" and `{s}` (columns)")),
+        series.map_or(String::new(), |s| {
+            let zipped: Vec<String> = group
+                .iter()
+                .filter(|k| k.as_str() != s)
+                .map(|k| format!("`{k}`"))
+                .collect();
+            if zipped.is_empty() {
+                format!(" and `{s}` (columns)")
+            } else {
+                format!(
+                    " and `{s}` with {}, zipped with it (columns)",
+                    zipped.join(", ")
+                )
+            }
+        }),
         if series.is_some() {
             " in the same column"
         } else {
             ""
         }
     );
-    let sname = series.map_or("all".to_string(), name);
+    // A zipped series is named by every axis its label shows, in the label's order.
+    let sname = match series {
+        None => "all".to_string(),
+        Some(_) => group
+            .iter()
+            .map(|k| name(k))
+            .collect::<Vec<_>>()
+            .join(" / "),
+    };
     let header = |s: &String| match series {
         Some(_) => format!("{sname} = {s}"),
         None => "peak p (MPa)".to_string(),
