@@ -14,7 +14,7 @@ use studies::presets::preset;
 /// paper's 0.3 s within 30%; and the size exponent n of `p ∝ A^n` (least squares over the three
 /// contact areas, 1 m wide) within 0.05 of the paper's −0.56.
 #[test]
-#[ignore = "about 80 minutes of one core here (B = 0.2 m most of it), beyond CI's budget: run with `cargo test -p indent-studies --test paper -- --ignored`. The same scenes in size-effect give 43.7, 75.9 and 120.9 MPa (+2.9%, +5.5%, +9.9%), B = 1 m ending at 0.362 s (+21%), size exponent -0.60 (within 0.05): every check passes, B = 0.2 m at the edge (7.25 /m gives 86.9 MPa, 7.5 /m 123.2; calibration)"]
+#[ignore = "about 46 minutes of one core here (B = 0.2 m most of it), beyond CI's budget: run with `cargo test -p indent-studies --test paper -- --ignored`. Run at solver 9703cfc9 on 2026-12-18, it passes in 2749 s: 43.73, 75.95 and 120.94 MPa (+2.9%, +5.5%, +9.9%), B = 1 m ending at 0.362 s (+21%), size exponent -0.599 (within 0.05); B = 0.2 m is at the edge (7.25 /m gives 86.9 MPa, 7.5 /m 123.2; calibration)"]
 fn the_papers_three_peaks_within_ten_percent() {
     let mut points = Vec::new();
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
