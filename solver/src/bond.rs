@@ -355,6 +355,31 @@ impl Bonds {
     }
 }
 
+impl Bonds {
+    /// The mesh-line check of a conforming mesh, where intact elements share nodes and an intact
+    /// bond carries no penalty: the traction on the line is the consistent one, `t = σ̄ n` with
+    /// `σ̄ = ½(σ_a + σ_b)` the mean of the two elements' global stresses and `n` the current
+    /// outward normal of element a (the traction of interior-penalty and DG/cohesive methods,
+    /// Radovitzky et al. 2011). The bond breaks when `t_n > T` or `|t_s| > c + μ max(−t_n, 0)`
+    /// (as [`Bonds::exceeds`]); breaking bonds are pushed to `breaks` in index order.
+    pub fn check_stress(&self, el: &Elements, breaks: &mut Vec<u32>) {
+        for k in 0..self.len() {
+            if self.state[k] != BondState::Intact {
+                continue;
+            }
+            let (a, b) = (self.a[k] as usize, self.b[k] as usize);
+            let sigma = 0.5 * (el.global_stress(a) + el.global_stress(b));
+            let t = el.f[a] * self.edge[k];
+            let s = t / t.norm();
+            let n = Vec2::new(s.y, -s.x);
+            let traction = sigma * n;
+            if self.exceeds(k, traction.dot(&n), traction.dot(&s)) {
+                breaks.push(k as u32);
+            }
+        }
+    }
+}
+
 /// Index k of the edge `from → to` in a polygon (edge k runs from vertex k to k + 1).
 pub fn edge_index_of(poly: &[Vec2], from: Vec2, to: Vec2) -> u16 {
     let m = poly.len();

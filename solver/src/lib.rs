@@ -17,6 +17,7 @@
 //! | [`math`], [`validate`] | the scalar, vector and tensor aliases; the parameter error and its check |
 //! | [`geometry`], [`mesh`] | convex polygons, clipping; meshes (quadtree layer, test meshes) |
 //! | [`element`] | the elements' state as a struct of arrays, their kinematics |
+//! | [`nodes`] | the nodes of the conforming continuum: gather, scatter, lumped leapfrog, cracks |
 //! | [`material`] | elastic and viscoplastic laws behind [`material::ConstitutiveLaw`] |
 //! | [`bond`], [`boundary`] | the bond law on mesh lines; supports and dead loads |
 //! | [`contact`] | broad phase, detection, force law, history, the contact manager |
@@ -38,6 +39,7 @@ pub mod integrator;
 pub mod material;
 pub mod math;
 pub mod mesh;
+pub mod nodes;
 pub mod observer;
 pub mod scene;
 pub mod simulation;
@@ -55,7 +57,8 @@ pub use indenter::Indenter;
 pub use integrator::{Damping, IntegratorParams, StrainMeasure};
 pub use material::{Elastic, ElementLaw, Plastic};
 pub use mesh::Mesh;
-pub use scene::{Cells, FarSide, Scene};
+pub use nodes::Nodes;
+pub use scene::{Cells, Continuum, FarSide, Scene};
 pub use simulation::{Outcome, Simulation};
 pub use status::{Halt, Status};
 pub use strength::{SizeEffect, SizeMeasure, SizeStrength};

@@ -93,6 +93,27 @@ pub struct MeshSpec {
     /// `h_f` ([`QuadtreeSpec::corner_levels`]; default: 0; at most 4). The stable step shrinks
     /// with the smallest element.
     pub corner_levels: u32,
+    /// How intact material holds together (default: `bonded`): each element its own body joined
+    /// to its neighbours by penalty bonds, or one conforming mesh with shared nodes (needs
+    /// triangles: `cells = "crossed"` or `"mixed"`).
+    pub continuum: Continuum,
+}
+
+/// How intact material holds together.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Continuum {
+    /// Every element is its own affine body, joined to its neighbours along each shared edge by
+    /// a penalty bond (`bond.penalty_factor`): the DECICE / FDEM discretisation. The bonds'
+    /// compliance softens the layer (about 4% at 50 E) and their stiffness sets the stable step,
+    /// about 0.09 h/c_p for squares and 0.02 h/c_p for crossed triangles.
+    #[default]
+    Bonded,
+    /// One conforming mesh of constant-strain triangles sharing their nodes, with lumped nodal
+    /// masses ([`crate::nodes`]): no penalty in intact material, so the step is the triangles'
+    /// own. A mesh line that fails is opened by duplicating its nodes; its faces then interact
+    /// by contact. Supports are nodal constraints.
+    Conforming,
 }
 
 impl Default for MeshSpec {
@@ -104,6 +125,7 @@ impl Default for MeshSpec {
             cells: Cells::Squares,
             jitter: 0.0,
             corner_levels: 0,
+            continuum: Continuum::Bonded,
         }
     }
 }
@@ -353,6 +375,13 @@ impl Scene {
             |v| (0.0..=0.25).contains(&v),
             "a fraction of the cell size in [0, 0.25]",
         )?;
+        if self.mesh.continuum == Continuum::Conforming && self.mesh.cells == Cells::Squares {
+            return Err(InvalidField {
+                field: "mesh.continuum".into(),
+                value: Real::NAN,
+                expected: "mesh.cells = \"crossed\" or \"mixed\" with continuum = \"conforming\" (it needs triangles)",
+            });
+        }
         self.numerics.validate().map_err(|e| e.within("numerics"))?;
         check(
             "run.end_time",

@@ -8,7 +8,7 @@ use crate::indenter::Indenter;
 use crate::math::{Real, Vec2};
 use crate::mesh::quadtree_layer;
 use crate::observer::{Frame, HistoryRow, Observer};
-use crate::scene::{Cells, FarSide, Scene};
+use crate::scene::{Cells, Continuum, FarSide, Scene};
 use crate::status::{Halt, Status};
 use crate::strength::SizeEffect;
 use crate::system::System;
@@ -102,7 +102,18 @@ impl Simulation {
             Cells::Squares => cells,
             Cells::Crossed | Cells::Mixed => cells.fanned_jittered(scene.mesh.jitter),
         };
-        let mut system = System::new(&mesh, scene.material, scene.bond, scene.numerics);
+        let mut system = match scene.mesh.continuum {
+            Continuum::Bonded => System::new(&mesh, scene.material, scene.bond, scene.numerics),
+            Continuum::Conforming => {
+                System::conforming(&mesh, scene.material, scene.bond, scene.numerics).map_err(
+                    |e| InvalidField {
+                        field: "mesh.continuum".into(),
+                        value: e.vertices as Real,
+                        expected: "a triangle mesh (mesh.cells = \"crossed\" or \"mixed\")",
+                    },
+                )?
+            }
+        };
         if !sizes.is_empty() {
             system.elements_mut().set_cells(&sizes);
         }

@@ -526,8 +526,8 @@ impl Contacts {
         }
     }
 
-    /// The splits [`Contacts::before_splits`] saw have happened (`changed`: each parent's index
-    /// followed by its new child's; neighbour lists already rebuilt): each parent pair's energy
+    /// The splits [`Contacts::before_splits`] saw have happened (`changed`: pairs of a parent's
+    /// index followed by a new child's; neighbour lists already rebuilt): each parent pair's energy
     /// goes to the pairs of the children with the partner (or the partner's children), in
     /// proportion to their potentials ([`birth::Births::hand_over`]).
     pub fn after_splits(
@@ -537,13 +537,15 @@ impl Contacts {
         indenter: Option<&Indenter>,
         changed: &[usize],
     ) {
-        let child = |e: u32| {
+        // A parent's children: every element paired with it (a conforming split makes two or
+        // three pieces).
+        let children = |e: u32| {
             changed
                 .chunks_exact(2)
-                .find(|c| c[0] == e as usize)
+                .filter(move |c| c[0] == e as usize)
                 .map(|c| c[1] as u32)
         };
-        let family = |e: u32| std::iter::once(e).chain(child(e));
+        let family = |e: u32| std::iter::once(e).chain(children(e));
         for ((a, b), e) in std::mem::take(&mut self.split_pairs) {
             let mut born = Vec::new();
             for x in family(a) {

@@ -27,6 +27,7 @@
 //!   application of one step's failures.
 
 pub mod averaging;
+pub mod conforming;
 pub mod criteria;
 pub mod topology;
 
@@ -236,7 +237,8 @@ impl Failure {
     }
 
     /// Applies one step's failures to `topo`: breaks `breaks`, then splits `splits`, counting
-    /// them. Returns the elements that splits created or changed (each parent and its new child),
+    /// them. Returns the elements that splits created or changed (pairs: the element each came
+    /// from, then the new element),
     /// and the first element that should split but cannot (the degenerate stop) if the stop is
     /// enabled. Size factors and limits are not updated here: see [`Failure::assign_limits`].
     pub fn apply(
@@ -260,9 +262,17 @@ impl Failure {
         for s in splits {
             let i = s.element as usize;
             topo.elements.unmix(i);
-            match topo.split_element(i, s.directions, &self.guards, ground_penalty) {
-                Some(j) => {
-                    changed.extend([i, j]);
+            let pieces = if topo.nodes.is_some() {
+                topo.split_conforming(i, s.directions, &self.guards)
+            } else {
+                topo.split_element(i, s.directions, &self.guards, ground_penalty)
+                    .map(|j| vec![(i, j)])
+            };
+            match pieces {
+                Some(pieces) => {
+                    for (from, new) in pieces {
+                        changed.extend([from, new]);
+                    }
                     match s.mode {
                         SplitMode::Shear => self.counts.shear_splits += 1,
                         SplitMode::Tension => self.counts.tension_splits += 1,

@@ -34,6 +34,9 @@ pub struct Topology<'a> {
     pub bonds: &'a mut Bonds,
     /// Supports (ground bonds re-assigned likewise).
     pub boundary: &'a mut Boundary,
+    /// The nodes of a conforming continuum (none: bonded), which a split keeps conforming
+    /// ([`Topology::split_conforming`]).
+    pub nodes: Option<&'a mut crate::nodes::Nodes>,
 }
 
 impl Topology<'_> {

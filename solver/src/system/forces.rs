@@ -98,11 +98,15 @@ impl System {
 
         let mut t_bonds = t0;
 
-        // 1. Bonds and supports.
+        // 1. Bonds and supports (a conforming continuum's intact bonds carry no force: their
+        //    elements share the nodes of the edge; its supports are nodal constraints).
         self.scratch.breaks.clear();
-        out.bonds = self
-            .bonds
-            .accumulate(el, energy, check_bonds, &mut self.scratch.breaks);
+        let conforming = self.nodes.is_some();
+        if !conforming {
+            out.bonds = self
+                .bonds
+                .accumulate(el, energy, check_bonds, &mut self.scratch.breaks);
+        }
         if pass == Pass::Stiffness {
             self.boundary.ground_forces(el);
         } else {
@@ -141,7 +145,8 @@ impl System {
             dt,
             energy,
             split_limits,
-            integrate: dt.map(|dt| Leapfrog {
+            // A conforming continuum integrates its nodes, after the element stage.
+            integrate: dt.filter(|_| !conforming).map(|dt| Leapfrog {
                 dt,
                 damping: self.integrator.damping,
                 kinetic: energy,
@@ -160,6 +165,12 @@ impl System {
                 stage.run::<_, false>(el, law, splits)
             }
         };
+        // 4b. The mesh-line point check of a conforming continuum, on the consistent traction
+        //     of the stresses at x_n.
+        if conforming && check_bonds {
+            self.bonds
+                .check_stress(&self.elements, &mut self.scratch.breaks);
+        }
         // 5. Failure on averaged stress: the stresses and rotations the element stage stored are
         //    those of x_n (the stage integrates each element after its stress).
         if dt.is_some()
@@ -180,6 +191,19 @@ impl System {
         out.plastic = sums.dissipation;
         out.degenerate = sums.degenerate;
         out.kick = sums.kick;
+        // 6. The nodes of a conforming continuum: the elements' forces onto the nodes, the
+        //    reactions of the held components, and during a step the nodes' leapfrog and the
+        //    elements placed from them at x_{n+1}, v_{n+½}.
+        if let Some(nodes) = self.nodes.as_mut()
+            && pass != Pass::Stiffness
+        {
+            nodes.scatter(&self.elements);
+            self.boundary.reactions = nodes.reactions();
+            if let Some(dt) = dt {
+                out.kick = nodes.leapfrog(dt, self.integrator.damping, energy);
+                nodes.gather(&mut self.elements);
+            }
+        }
         if dt.is_some() {
             self.timings.elements += t1.elapsed();
         }

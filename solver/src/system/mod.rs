@@ -25,6 +25,7 @@ use crate::integrator::IntegratorParams;
 use crate::material::{Elastic, ElasticPlastic, ElementLaw, Plastic};
 use crate::math::{Real, Vec2};
 use crate::mesh::{BoundaryEdge, Mesh};
+use crate::nodes::{Nodes, NotTriangles};
 use crate::status::Halt;
 use crate::strength::SizeEffect;
 
@@ -49,6 +50,9 @@ pub struct System {
     pub(crate) elements: Elements,
     /// Bonds on the shared mesh edges.
     pub(crate) bonds: Bonds,
+    /// The nodes of the conforming continuum (none: every element is its own body, joined to its
+    /// neighbours by penalty bonds).
+    pub(crate) nodes: Option<Nodes>,
     /// Supports and loads.
     pub(crate) boundary: Boundary,
     /// The mesh's boundary edges, for attaching supports and loads.
@@ -103,6 +107,7 @@ impl System {
         Self {
             elements,
             bonds,
+            nodes: None,
             boundary: Boundary::default(),
             boundary_edges: mesh.boundary_edges(),
             law: ElementLaw::Elastic(material),
@@ -121,6 +126,52 @@ impl System {
             omega_max: None,
             ledger: Ledger::default(),
             scratch: Scratch::default(),
+        }
+    }
+
+    /// The conforming continuum of a triangle mesh: the elements share the mesh's vertices as
+    /// nodes with lumped masses ([`crate::nodes`]), so no penalty joins intact material. The
+    /// bonds are kept as the records of the intact mesh lines (what the failure checks test,
+    /// what fragments and averaging neighbourhoods follow, what contact skips) but carry no force;
+    /// supports are nodal constraints. Every polygon of `mesh` must be a triangle.
+    pub fn conforming(
+        mesh: &Mesh,
+        material: Elastic,
+        bond_params: BondParams,
+        integrator: IntegratorParams,
+    ) -> Result<Self, NotTriangles> {
+        let mut sys = Self::new(mesh, material, bond_params, integrator);
+        let nodes = Nodes::from_mesh(mesh, &sys.elements, &sys.bonds)?;
+        nodes.gather(&mut sys.elements);
+        sys.nodes = Some(nodes);
+        Ok(sys)
+    }
+
+    /// The nodes of the conforming continuum, if this is one.
+    pub fn nodes(&self) -> Option<&Nodes> {
+        self.nodes.as_ref()
+    }
+
+    /// The nodes, to impose a motion (tests, examples); call [`System::sync_elements`] after.
+    pub fn nodes_mut(&mut self) -> Option<&mut Nodes> {
+        self.nodes.as_mut()
+    }
+
+    /// Places the elements of a conforming continuum from its nodes (after [`System::nodes_mut`]
+    /// moved them); nothing for a bonded one.
+    pub fn sync_elements(&mut self) {
+        if let Some(n) = self.nodes.as_ref() {
+            n.gather(&mut self.elements);
+        }
+    }
+
+    /// Kinetic energy, J/m: of the nodes (lumped) in a conforming continuum, else of the elements.
+    pub fn kinetic_energy(&self) -> Real {
+        match self.nodes.as_ref() {
+            Some(n) => n.kinetic_energy(),
+            None => (0..self.elements.len())
+                .map(|i| self.elements.kinetic_energy(i))
+                .sum(),
         }
     }
 
@@ -242,11 +293,31 @@ impl System {
     }
 
     /// Supports every boundary edge for which `select` is true. Returns how many.
+    ///
+    /// In a bonded system each edge gets a penalty bond to ground; in a conforming one the edge's
+    /// nodes are held (both components for `Fixed`, the component along the roller's normal for
+    /// `Roller`, whose normal must then lie along x or y).
     pub fn support(&mut self, select: impl Fn(&BoundaryEdge) -> bool, support: Support) -> usize {
         let pb = self.bond_penalty();
         let mut count = 0;
         for e in self.boundary_edges.iter().filter(|e| select(e)) {
-            self.boundary.support_edge(e, &self.elements, support, pb);
+            match self.nodes.as_mut() {
+                Some(nodes) => {
+                    let fix = match support {
+                        Support::Fixed => crate::element::FIX_X | crate::element::FIX_Y,
+                        Support::Roller { normal } if normal.x.abs() >= normal.y.abs() => {
+                            crate::element::FIX_X
+                        }
+                        Support::Roller { .. } => crate::element::FIX_Y,
+                    };
+                    for p in [e.p0, e.p1] {
+                        if let Some(n) = nodes.node_at(e.element as usize, &p) {
+                            nodes.fixity[n as usize] |= fix;
+                        }
+                    }
+                }
+                None => self.boundary.support_edge(e, &self.elements, support, pb),
+            }
             count += 1;
         }
         self.invalidate_time_step();
@@ -275,6 +346,9 @@ impl System {
 
     /// Total linear momentum, kg·m/s per m.
     pub fn momentum(&self) -> Vec2 {
+        if let Some(n) = self.nodes.as_ref() {
+            return n.momentum();
+        }
         (0..self.elements.len())
             .map(|i| self.elements.momentum(i))
             .sum()
@@ -282,6 +356,9 @@ impl System {
 
     /// Total angular momentum about the origin, kg·m²/s per m.
     pub fn angular_momentum(&self) -> Real {
+        if let Some(n) = self.nodes.as_ref() {
+            return n.angular_momentum();
+        }
         (0..self.elements.len())
             .map(|i| self.elements.angular_momentum(i))
             .sum()

@@ -7,7 +7,6 @@ use super::System;
 use super::forces::{Pass, gravity_power};
 use crate::energy::StepPowers;
 use crate::fracture::{SplitRequest, Topology};
-use crate::math::Real;
 use crate::status::Halt;
 
 impl System {
@@ -120,16 +119,57 @@ impl System {
         if let Some(c) = self.contacts.as_mut()
             && !splits.is_empty()
         {
-            let parents: Vec<u32> = splits.iter().map(|s| s.element).collect();
+            let mut parents: Vec<u32> = splits.iter().map(|s| s.element).collect();
+            if self.nodes.is_some() {
+                // A conforming split also bisects the neighbours across its intact edges.
+                let bonds = &self.bonds;
+                for k in 0..bonds.len() {
+                    let (a, b) = (bonds.a[k], bonds.b[k]);
+                    if bonds.state[k] == crate::bond::BondState::Intact {
+                        if splits.iter().any(|s| s.element == a) {
+                            parents.push(b);
+                        } else if splits.iter().any(|s| s.element == b) {
+                            parents.push(a);
+                        }
+                    }
+                }
+                parents.sort_unstable();
+                parents.dedup();
+            }
             c.before_splits(&self.elements, self.indenter.as_ref(), &parents);
         }
         self.scratch.changed.clear();
+        let kinetic_before = self.nodes.as_ref().map(|n| n.kinetic_energy());
         let topo = Topology {
             elements: &mut self.elements,
             bonds: &mut self.bonds,
             boundary: &mut self.boundary,
+            nodes: self.nodes.as_mut(),
         };
         let stuck = failure.apply(topo, breaks, splits, pb, &mut self.scratch.changed);
+        if let Some(nodes) = self.nodes.as_mut() {
+            // Cracks open where they separate the elements around a node: the nodes of every
+            // broken line and of every element a split made or changed.
+            let mut candidates: Vec<u32> = Vec::new();
+            for &k in breaks {
+                let (a, b) = (self.bonds.a[k as usize], self.bonds.b[k as usize]);
+                candidates.extend(nodes.shared(a as usize, b as usize));
+            }
+            for &e in &self.scratch.changed {
+                candidates.extend(nodes.of_element[e]);
+            }
+            candidates.sort_unstable();
+            candidates.dedup();
+            for n in candidates {
+                nodes.separate(n, &self.elements, &self.bonds);
+            }
+            nodes.gather(&mut self.elements);
+            // Lumped masses moved with a split: the kinetic energy that changed with them is
+            // booked as fracture energy (a duplication itself keeps it).
+            if let Some(before) = kinetic_before {
+                self.ledger.fracture += before - nodes.kinetic_energy();
+            }
+        }
         failure.assign_limits(&mut self.elements, &mut self.bonds);
         if let Some(c) = self.contacts.as_mut() {
             if splits.is_empty() {
@@ -155,6 +195,10 @@ impl System {
         for k in 0..self.scratch.changed.len() {
             self.note_new_element(self.scratch.changed[k]);
         }
+        if self.nodes.is_some() {
+            // New free faces carry contact springs the step has to allow for.
+            self.contact_step_check();
+        }
         stuck
     }
 
@@ -164,9 +208,7 @@ impl System {
     /// inverts or over-stresses elements within a few steps, before the periodic energy check.)
     fn classify_degenerate(&mut self, stop: Halt) -> Halt {
         let step = self.steps;
-        let kinetic: Real = (0..self.elements.len())
-            .map(|i| self.elements.kinetic_energy(i))
-            .sum();
+        let kinetic = self.kinetic_energy();
         let (pe_el, pe_b) = self.compute_forces();
         let mechanical = kinetic + pe_el + pe_b;
         let input = self.ledger.initial.unwrap_or(0.0).abs()

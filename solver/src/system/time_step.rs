@@ -54,7 +54,15 @@ impl System {
                 w
             }
         };
-        let w = w.max(self.contact_frequency());
+        // Bonded, a contact replaces the bond of the face it touches (the larger frequency);
+        // conforming, contact springs add to the elements' stiffness on free faces, and
+        // λ_max(K_e + K_c) ≤ λ_max(K_e) + λ_max(K_c) in the mass metric.
+        let wc = self.contact_frequency();
+        let w = if self.nodes.is_some() {
+            (w * w + wc * wc).sqrt()
+        } else {
+            w.max(wc)
+        };
         if w > 0.0 { 2.0 / w } else { Real::INFINITY }
     }
 
@@ -76,6 +84,9 @@ impl System {
         let Some(contacts) = self.contacts.as_ref() else {
             return 0.0;
         };
+        if let Some(nodes) = self.nodes.as_ref() {
+            return self.contact_frequency_nodes(nodes, &contacts.params);
+        }
         let params = &contacts.params;
         let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
         let el = &self.elements;
@@ -112,6 +123,89 @@ impl System {
             w2 = w2.max(kappa * perimeter * (1.0 / el.mass[i] + arm * arm / j_min));
         }
         w2.sqrt()
+    }
+
+    /// The contact bound of a conforming continuum, rad/s: contact acts on free faces only (an
+    /// element edge no intact bond covers). A face of length L whose displacement is linear
+    /// between its nodes' stores at most `½ κ ∫|u|² ds ≤ ½ κ (L/2)(|u_a|² + |u_b|²)`, with κ the
+    /// traction stiffness of [`System::contact_frequency`] (`max(K_n, K_ind/2)/h` for the
+    /// potential, h the distance from the element's centroid to that face; `K_s`-based if
+    /// larger). So the contact stiffness is bounded by a diagonal one, `k_a = Σ κ L / 2` over the
+    /// free faces at node a, and `ω² ≤ max_a k_a / m_a` with the lumped nodal mass. Faces on a
+    /// support (both nodes held: the base, a symmetry line) are left out: nothing lies beyond
+    /// them.
+    #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
+    fn contact_frequency_nodes(
+        &self,
+        nodes: &crate::nodes::Nodes,
+        params: &crate::contact::ContactParams,
+    ) -> Real {
+        let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
+        let el = &self.elements;
+        let bonds = &self.bonds;
+        let mut covered = vec![[false; 3]; el.len()];
+        for k in 0..bonds.len() {
+            if bonds.state[k] == crate::bond::BondState::Intact {
+                let [ia, ib] = bonds.edge_index[k];
+                covered[bonds.a[k] as usize][usize::from(ia).min(2)] = true;
+                covered[bonds.b[k] as usize][usize::from(ib).min(2)] = true;
+            }
+        }
+        let mut k_node = vec![0.0; nodes.len()];
+        for i in 0..el.len() {
+            let (poly, xc) = (el.ref_polygon(i), el.ref_centroid[i]);
+            let ids = nodes.of_element[i];
+            for k in 0..3 {
+                // A face on a support (both nodes held) lies on the base or a symmetry line:
+                // nothing can touch it.
+                let held = |n: u32| nodes.fixity[n as usize] != crate::element::FREE;
+                if covered[i][k] || (held(ids[k]) && held(ids[(k + 1) % 3])) {
+                    continue;
+                }
+                let (a, b) = (poly[k], poly[(k + 1) % 3]);
+                let e = b - a;
+                let len = e.norm();
+                let h = ((a - xc).x * e.y - (a - xc).y * e.x).abs() / len;
+                let shear = 2.0 * params.shear_stiffness / el.size[i];
+                let kappa = match params.method {
+                    ContactMethod::HalfEdge => {
+                        ((2.0 * params.normal_stiffness).max(indenter) / el.size[i]).max(shear)
+                    }
+                    ContactMethod::Potential => {
+                        (params.normal_stiffness.max(0.5 * indenter) / h).max(shear)
+                    }
+                };
+                k_node[ids[k] as usize] += 0.5 * kappa * len;
+                k_node[ids[(k + 1) % 3] as usize] += 0.5 * kappa * len;
+            }
+        }
+        (0..nodes.len())
+            .filter(|&n| nodes.mass[n] > 0.0)
+            .map(|n| k_node[n] / nodes.mass[n])
+            .fold(0.0, Real::max)
+            .sqrt()
+    }
+
+    /// Shrinks the step of a conforming continuum if new free faces (cracks, split faces) raised
+    /// the contact bound above what the step allows (it never grows): the critical step from the
+    /// assembly's frequency estimated at the start and the contact bound of the faces now free.
+    pub(crate) fn contact_step_check(&mut self) {
+        let (Some(dt), Some(w)) = (self.dt, self.omega_max) else {
+            return;
+        };
+        if self.integrator.time_step.is_some() {
+            return;
+        }
+        let wc = self.contact_frequency();
+        let w = (w * w + wc * wc).sqrt();
+        if w > 0.0 {
+            let allowed = self.integrator.safety_factor
+                * (2.0 / w)
+                * damping_step_factor(&self.integrator.damping);
+            if allowed < dt {
+                self.dt = Some(allowed);
+            }
+        }
     }
 
     /// Called for each element a split creates or changes: if it is smaller (by `A / longest
@@ -175,21 +269,80 @@ impl System {
         }
         let probe = self.elements.clone();
         let saved = std::mem::replace(&mut self.elements, probe);
-        let w = self.power_iteration();
+        let w = if self.nodes.is_some() {
+            self.power_iteration_nodes()
+        } else {
+            self.power_iteration()
+        };
         self.elements = saved;
         w
+    }
+
+    /// The power iteration of [`System::estimate_max_frequency`] on the nodes of a conforming
+    /// continuum: nodal displacement vectors, the lumped mass, the stiffness pass on the elements
+    /// placed from them, its forces mapped onto the nodes.
+    #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
+    fn power_iteration_nodes(&mut self) -> Real {
+        let Some(mut nodes) = self.nodes.take() else {
+            return 0.0;
+        };
+        let n = nodes.len();
+        let saved_x = nodes.x.clone();
+        let saved_v = std::mem::replace(&mut nodes.v, vec![Vec2::zeros(); n]);
+        let mut u: Vec<Vec2> = (0..n)
+            .map(|i| Vec2::new(start_hash(i, 0), start_hash(i, 1)))
+            .collect();
+        let h_min = self
+            .elements
+            .size
+            .iter()
+            .copied()
+            .fold(Real::INFINITY, Real::min);
+        let (mut lambda_old, mut lambda) = (0.0, 0.0);
+        for _ in 0..400 {
+            for i in 0..n {
+                crate::nodes::mask(nodes.fixity[i], &mut u[i]);
+            }
+            let norm2: Real = (0..n).map(|i| nodes.mass[i] * u[i].norm_squared()).sum();
+            if norm2 <= 0.0 {
+                break;
+            }
+            let inv = 1.0 / norm2.sqrt();
+            let dmax = (0..n).map(|i| u[i].norm() * inv).fold(0.0, Real::max);
+            let eps = 1e-7 * h_min / dmax;
+            for i in 0..n {
+                u[i] *= inv;
+                nodes.x[i] = nodes.reference[i] + u[i] * eps;
+            }
+            nodes.gather(&mut self.elements);
+            self.assemble(Pass::Stiffness);
+            nodes.scatter(&self.elements);
+            let mut rq = 0.0;
+            for i in 0..n {
+                let f = nodes.force[i];
+                rq -= u[i].dot(&f) / eps;
+                u[i] = if nodes.mass[i] > 0.0 {
+                    -f / (nodes.mass[i] * eps)
+                } else {
+                    Vec2::zeros()
+                };
+            }
+            lambda = rq;
+            if (lambda - lambda_old).abs() <= 1e-6 * lambda.abs() {
+                break;
+            }
+            lambda_old = lambda;
+        }
+        nodes.x = saved_x;
+        nodes.v = saved_v;
+        self.nodes = Some(nodes);
+        lambda.max(0.0).sqrt()
     }
 
     /// The power iteration of [`System::estimate_max_frequency`] on `self.elements` (a probe).
     fn power_iteration(&mut self) -> Real {
         let n = self.elements.len();
-        // Deterministic, sign-mixed start vector (excites the highest, checkerboard-like modes).
-        let hash = |i: usize, k: usize| -> Real {
-            let x = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-                ^ (k as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
-            let x = (x ^ (x >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            ((x >> 11) as Real / (1u64 << 53) as Real) - 0.5
-        };
+        let hash = start_hash;
         let mut vc: Vec<Vec2> = (0..n).map(|i| Vec2::new(hash(i, 0), hash(i, 1))).collect();
         let mut vf: Vec<Mat2> = (0..n)
             .map(|i| {
@@ -244,4 +397,13 @@ impl System {
         }
         lambda.max(0.0).sqrt()
     }
+}
+
+/// Deterministic, sign-mixed start vector of the power iteration (excites the highest,
+/// checkerboard-like modes): component `k` of unknown `i`, in [−½, ½).
+fn start_hash(i: usize, k: usize) -> Real {
+    let x = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (k as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    let x = (x ^ (x >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    ((x >> 11) as Real / (1u64 << 53) as Real) - 0.5
 }

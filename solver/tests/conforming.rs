@@ -1,0 +1,549 @@
+//! Verification of the conforming continuum (`mesh.continuum = "conforming"`): constant-strain
+//! triangles sharing their nodes, lumped masses, nodal supports, against analytic values and
+//! conservation laws.
+//!
+//! Each test is one physical claim; its doc comment states the claim, the reference value and the
+//! tolerance. Numbers the closing note quotes are printed with `--nocapture`.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::needless_range_loop)]
+
+use solver::element::FIX_Y;
+use solver::math::{Mat2, Real, Vec2, mat2, vec2};
+use solver::mesh::{self, BoundaryEdge};
+use solver::{
+    BondParams, Damping, Elastic, Halt, IntegratorParams, Scene, Simulation, Status, Support,
+    System,
+};
+
+const ICE: Elastic = Elastic {
+    young: 3.5e9,
+    poisson: 0.35,
+    density: 917.0,
+};
+
+fn on_x(x: Real) -> impl Fn(&BoundaryEdge) -> bool {
+    move |e| (e.p0.x - x).abs() < 1e-12 && (e.p1.x - x).abs() < 1e-12
+}
+fn on_y(y: Real) -> impl Fn(&BoundaryEdge) -> bool {
+    move |e| (e.p0.y - y).abs() < 1e-12 && (e.p1.y - y).abs() < 1e-12
+}
+
+fn conforming(mesh: &solver::Mesh, integ: IntegratorParams) -> System {
+    System::conforming(mesh, ICE, BondParams::default(), integ).unwrap()
+}
+
+fn relative(a: Real, b: Real) -> Real {
+    (a - b).abs() / b.abs()
+}
+
+/// Steps until the kinetic energy is below `tol` times the stored energy (checked every 100 steps),
+/// or `max_steps`. Returns the steps taken.
+fn relax(sys: &mut System, tol: Real, max_steps: u64) -> u64 {
+    while sys.steps() < max_steps {
+        sys.run(100).unwrap();
+        let e = sys.energies();
+        if e.kinetic < tol * (e.elastic_elements + e.elastic_bonds) {
+            break;
+        }
+    }
+    sys.steps()
+}
+
+/// Imposes `x = X + u(X)` on every node and places the elements.
+fn displace(sys: &mut System, u: impl Fn(Vec2) -> Vec2) {
+    let nodes = sys.nodes_mut().unwrap();
+    for n in 0..nodes.len() {
+        nodes.x[n] = nodes.reference[n] + u(nodes.reference[n]);
+    }
+    sys.sync_elements();
+}
+
+/// Static patch test on the conforming mesh: a block of rectangles of five widths and four
+/// heights fanned into crossed triangles, and the irregular block with hanging vertices (squares,
+/// triangles, 5- and 6-gons, two sizes) fanned likewise, on rollers at x = 0 and y = 0, loaded by
+/// σ_xx = 1 MPa on the right and σ_yy = −0.5 MPa on top, relaxed with local damping to rest.
+/// Every element's stress equals the applied state within 1e-6 relative (of |σ|): with shared
+/// nodes a uniform stress is exactly representable, hanging vertices included (the bonded mesh
+/// passes on the irregular block only as p_b → ∞).
+#[test]
+fn patch_test_uniform_stress_on_shared_nodes() {
+    let graded =
+        mesh::graded_rectangles(&[0.0, 0.3, 1.0, 1.2, 2.0, 3.0], &[0.0, 0.5, 0.6, 1.4, 2.0]);
+    let irregular = mesh::irregular_hanging(Vec2::zeros(), 0.5, 6, 4);
+    for (name, mesh, (w, h)) in [
+        ("graded", graded.fanned(), (3.0, 2.0)),
+        ("hanging", irregular.fanned_jittered(0.2), (3.0, 2.0)),
+    ] {
+        let integ = IntegratorParams {
+            damping: Damping::Local { alpha: 0.8 },
+            ..IntegratorParams::default()
+        };
+        let mut sys = conforming(&mesh, integ);
+        let (sx, sy) = (1.0e6, -0.5e6);
+        sys.support(
+            on_x(0.0),
+            Support::Roller {
+                normal: vec2(1.0, 0.0),
+            },
+        );
+        sys.support(
+            on_y(0.0),
+            Support::Roller {
+                normal: vec2(0.0, 1.0),
+            },
+        );
+        sys.load(on_x(w), vec2(sx, 0.0));
+        sys.load(on_y(h), vec2(0.0, sy));
+        let steps = relax(&mut sys, 1e-20, 400_000);
+        sys.compute_forces();
+        let applied = mat2(sx, 0.0, 0.0, sy);
+        let mut worst: Real = 0.0;
+        for i in 0..sys.elements().len() {
+            worst = worst.max((sys.elements().global_stress(i) - applied).norm() / applied.norm());
+        }
+        eprintln!("patch test ({name}): {steps} steps, worst stress error {worst:.2e}");
+        assert!(worst < 1e-6, "{name}: stress error {worst:e}");
+    }
+}
+
+/// Front arrival in a long bar of crossed triangles in one-dimensional strain (every node keeps
+/// u_y = 0), under a step traction at x = 0: the half-amplitude point of the particle-velocity
+/// front moves at sqrt(M/ρ) = 2475 m/s within 1% (no bond compliance). Also prints the stable
+/// step in units of h/c_p.
+#[test]
+fn p_wave_speed_in_conforming_bar() {
+    let c_p = ICE.p_wave_speed();
+    let (n, h) = (400usize, 0.05);
+    let mesh = mesh::structured_quads(Vec2::zeros(), n as Real * h, h, n, 1).fanned();
+    let mut sys = conforming(&mesh, IntegratorParams::default());
+    sys.nodes_mut().unwrap().fixity.fill(FIX_Y);
+    let sigma = 1.0e5;
+    sys.load(on_x(0.0), vec2(sigma, 0.0));
+    let dt = sys.time_step();
+    let nodes = sys.nodes().unwrap();
+    // Receivers: the bottom corner nodes nearest 1/4 and 3/4 of the bar.
+    let near = |x: Real| {
+        (0..nodes.len())
+            .filter(|&k| nodes.reference[k].y == 0.0)
+            .min_by(|&a, &b| {
+                (nodes.reference[a].x - x)
+                    .abs()
+                    .total_cmp(&(nodes.reference[b].x - x).abs())
+            })
+            .unwrap()
+    };
+    let length = n as Real * h;
+    let receivers = [near(0.25 * length), near(0.75 * length)];
+    let dx = nodes.reference[receivers[1]].x - nodes.reference[receivers[0]].x;
+    let half = 0.5 * sigma / (ICE.density * c_p);
+    let mut arrival = [None; 2];
+    let mut prev = [0.0; 2];
+    while arrival[1].is_none() {
+        sys.step().unwrap();
+        for (r, &k) in receivers.iter().enumerate() {
+            let v = sys.nodes().unwrap().v[k].x;
+            if arrival[r].is_none() && v >= half {
+                // Velocities live at half steps: v is at t − dt/2.
+                let frac = (half - prev[r]) / (v - prev[r]);
+                arrival[r] = Some(sys.time() - dt * (1.5 - frac));
+            }
+            prev[r] = v;
+        }
+    }
+    let c = dx / (arrival[1].unwrap() - arrival[0].unwrap());
+    eprintln!(
+        "conforming bar: c = {c:.1} m/s ({:+.3}% vs sqrt(M/rho)), dt = {dt:.3e} s = {:.3} h/c_p",
+        100.0 * (c / c_p - 1.0),
+        dt * c_p / h
+    );
+    assert!(relative(c, c_p) < 0.01, "c = {c}, c_p = {c_p}");
+}
+
+/// A conforming 10 × 10 block of crossed triangles on a fixed base, released from a uniform 1e-4
+/// vertical stretch.
+fn vibrating_block(integ: IntegratorParams) -> System {
+    let mesh = mesh::structured_quads(Vec2::zeros(), 1.0, 1.0, 10, 10).fanned_jittered(0.2);
+    let mut sys = conforming(&mesh, integ);
+    sys.support(on_y(0.0), Support::Fixed);
+    displace(&mut sys, |x| vec2(0.0, 1e-4 * x.y));
+    sys
+}
+
+/// Energy conservation: the undamped vibrating block keeps KE + PE within 0.5% of its value after
+/// the first step at every one of 20,000 steps, and the ledger's balance error stays below 1e-3.
+#[test]
+fn undamped_conforming_vibration_conserves_energy() {
+    let mut sys = vibrating_block(IntegratorParams {
+        energy_interval: 1,
+        ..IntegratorParams::default()
+    });
+    let mut worst: Real = 0.0;
+    let mut e0 = None;
+    for _ in 0..20_000 {
+        sys.step().unwrap();
+        let e = sys.energies().mechanical();
+        let e0 = *e0.get_or_insert(e);
+        worst = worst.max(relative(e, e0));
+    }
+    let (_, balance) = sys.energy_error();
+    eprintln!("conforming vibration: worst drift {worst:.2e}, balance error {balance:.2e}");
+    assert!(worst < 0.005, "drift {worst}");
+    assert!(balance < 1e-3, "balance {balance}");
+}
+
+/// Energy balance with damping on the conforming block: for mass-proportional (α = 200 /s) and
+/// local (α = 0.3) damping, the ledger's balance error stays below 1% over 20,000 steps while
+/// damping removes more than half of the initial energy.
+#[test]
+fn damped_conforming_vibration_balances_energy() {
+    for damping in [
+        Damping::MassProportional { alpha: 200.0 },
+        Damping::Local { alpha: 0.3 },
+    ] {
+        let mut sys = vibrating_block(IntegratorParams {
+            damping,
+            energy_interval: 1,
+            ..IntegratorParams::default()
+        });
+        sys.run(1).unwrap();
+        let e0 = sys.energies().mechanical();
+        sys.run(19_999).unwrap();
+        let e = sys.energies();
+        let (_, balance) = sys.energy_error();
+        eprintln!(
+            "{damping:?}: mechanical {:.3e} of {e0:.3e}, damping {:.3e}, balance error {balance:.2e}",
+            e.mechanical(),
+            e.damping
+        );
+        assert!(balance < 0.01, "{damping:?}: balance {balance}");
+        assert!(
+            e.mechanical() < 0.5 * e0,
+            "{damping:?}: damping removed too little"
+        );
+    }
+}
+
+/// Rigid motion: the free conforming irregular mesh (hanging vertices fanned), given the rigid
+/// velocity field of the block (translation plus spin ω = 50 rad/s about its centre), keeps its
+/// total linear and angular momentum to 1e-9 relative over 20,000 steps: the element forces
+/// mapped onto the nodes are internal and derive from a rotation-invariant energy.
+#[test]
+fn conforming_rigid_motion_conserves_momentum() {
+    let mesh = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 4).fanned_jittered(0.2);
+    let mut sys = conforming(&mesh, IntegratorParams::default());
+    let (centre, v0, omega) = (vec2(2.0, 2.0), vec2(1.5, -0.5), 50.0);
+    {
+        let nodes = sys.nodes_mut().unwrap();
+        for n in 0..nodes.len() {
+            let r = nodes.reference[n] - centre;
+            nodes.v[n] = v0 + vec2(-r.y, r.x) * omega;
+        }
+    }
+    sys.sync_elements();
+    let (p0, l0) = (sys.momentum(), sys.angular_momentum());
+    sys.run(20_000).unwrap();
+    let (p, l) = (sys.momentum(), sys.angular_momentum());
+    let dp = (p - p0).norm() / p0.norm();
+    let dl = (l - l0).abs() / l0.abs();
+    eprintln!("conforming rigid motion: momentum drift {dp:.2e}, angular momentum drift {dl:.2e}");
+    assert!(dp < 1e-9 && dl < 1e-9, "dp = {dp:e}, dl = {dl:e}");
+}
+
+/// The time-step estimate of the conforming continuum is close to critical: on the irregular
+/// fanned mesh with hanging vertices and a fixed base, a fixed step of 0.97 × the estimate's
+/// 2/ω_max stays bounded for 5,000 steps (energy within 1%) and 1.05 × diverges (a divergence
+/// halt, status diverged).
+#[test]
+fn conforming_time_step_estimate_is_tight() {
+    let mesh = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 4).fanned_jittered(0.2);
+    let probe = |factor: Real| -> (System, Result<(), Halt>) {
+        let mut sys = conforming(&mesh, IntegratorParams::default());
+        sys.support(on_y(0.0), Support::Fixed);
+        let critical = sys.critical_time_step();
+        let mut sys = conforming(
+            &mesh,
+            IntegratorParams {
+                time_step: Some(factor * critical),
+                ..IntegratorParams::default()
+            },
+        );
+        sys.support(on_y(0.0), Support::Fixed);
+        displace(&mut sys, |x| vec2(1e-5 * x.y, 1e-4 * x.y));
+        let r = sys.run(5_000);
+        (sys, r)
+    };
+    let (sys, stable) = probe(0.97);
+    assert!(stable.is_ok(), "0.97: {stable:?}");
+    let (_, balance) = sys.energy_error();
+    assert!(balance < 0.01, "0.97: balance {balance}");
+    let (_, unstable) = probe(1.05);
+    let halt = unstable.expect_err("1.05 × critical must diverge");
+    assert_eq!(halt.status(), Status::Diverged, "{halt:?}");
+}
+
+/// The stable step on the paper's scene (B = 1 m, mixed cells, jitter 0.2, the 60 m layer) at the
+/// default safety factor 0.8: with the conforming continuum at least 0.3 h_min/c_p, `h_min` the
+/// smallest triangle altitude (the target), at densities 3 and 5; the bonded continuum on
+/// the same mesh is below 0.05 (printed for the note: the penalty sets it).
+#[test]
+fn conforming_step_on_the_paper_scene() {
+    let c_p = ICE.p_wave_speed();
+    for density in [3.0, 5.0] {
+        let mut ratio = [0.0; 2];
+        for (k, continuum) in [solver::Continuum::Conforming, solver::Continuum::Bonded]
+            .into_iter()
+            .enumerate()
+        {
+            let mut scene = Scene::paper(1.0);
+            scene.mesh.cells = solver::Cells::Mixed;
+            scene.mesh.jitter = 0.2;
+            scene.mesh.density = density;
+            scene.mesh.continuum = continuum;
+            let mut sim = Simulation::new(&scene).unwrap();
+            let sys = sim.system_mut();
+            let dt = sys.time_step();
+            let el = sys.elements();
+            let h_min = (0..el.len())
+                .map(|i| 2.0 * el.step_measure(i))
+                .fold(Real::INFINITY, Real::min);
+            ratio[k] = c_p * dt / h_min;
+            eprintln!(
+                "density {density}: {continuum:?}: dt = {dt:.3e} s, h_min = {h_min:.4} m, c_p dt / h_min = {:.3}",
+                ratio[k]
+            );
+        }
+        assert!(
+            ratio[0] >= 0.3,
+            "density {density}: conforming {}",
+            ratio[0]
+        );
+        assert!(ratio[1] < 0.05, "density {density}: bonded {}", ratio[1]);
+    }
+}
+
+/// A uniform affine field imposed on the nodes of the conforming irregular mesh places every
+/// element with exactly that deformation gradient (1e-12) and corotated stress `C : (U − I)`
+/// (1e-9 relative), and zeroes every bond gap (1e-12 of the element size): intact bonds of a
+/// conforming mesh carry nothing.
+#[test]
+fn affine_nodes_place_elements_exactly() {
+    let mesh = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 3).fanned_jittered(0.25);
+    let mut sys = conforming(&mesh, IntegratorParams::default());
+    let b = mat2(1.002, 3e-4, -1e-4, 0.999);
+    displace(&mut sys, |x| vec2(0.01, -0.02) + (b - Mat2::identity()) * x);
+    sys.compute_forces();
+    let el = sys.elements();
+    for i in 0..el.len() {
+        assert!((el.f[i] - b).norm() < 1e-12, "element {i}: F = {}", el.f[i]);
+    }
+    let bonds = sys.bonds();
+    for k in 0..bonds.len() {
+        for q in 0..2 {
+            let (g, _) = bonds.gap(k, q, el);
+            assert!(
+                g.norm() < 1e-12 * el.size[bonds.a[k] as usize],
+                "bond {k}: gap {g}"
+            );
+        }
+    }
+    let (_, _, u) = solver::math::polar(&b);
+    let expected = ICE.stress(&(u - Mat2::identity()));
+    for i in 0..el.len() {
+        assert!(
+            (el.stress[i] - expected).norm() < 1e-9 * expected.norm(),
+            "element {i}: {} vs {expected}",
+            el.stress[i]
+        );
+    }
+}
+
+mod fracture {
+    use super::*;
+    use solver::BondState;
+    use solver::fracture::{FailureParams, PeakStrengths, SplitMode, SplitRequest};
+    use solver::strength::{SizeEffect, SizeStrength};
+
+    const PEAK: PeakStrengths = PeakStrengths {
+        cohesion: 1.5e6,
+        friction_rad: std::f64::consts::FRAC_PI_6,
+        tension: 0.5e6,
+    };
+
+    fn with_failure(mesh: &solver::Mesh) -> System {
+        let mut sys = conforming(mesh, IntegratorParams::default());
+        let size = SizeEffect {
+            curve: SizeStrength::Constant,
+            ..SizeEffect::default()
+        };
+        sys.enable_failure(FailureParams::default(), PEAK, size);
+        sys
+    }
+
+    /// Mass (Σ nodal masses) and linear momentum of the nodes.
+    fn totals(sys: &System) -> (Real, Vec2) {
+        let n = sys.nodes().unwrap();
+        (n.mass.iter().sum(), n.momentum())
+    }
+
+    /// Every intact bond's gap is zero at every Gauss point (1e-12 of the element size): the
+    /// mesh is conforming wherever it is intact.
+    fn assert_conforming(sys: &System) {
+        let (el, bonds) = (sys.elements(), sys.bonds());
+        for k in 0..bonds.len() {
+            if bonds.state[k] != BondState::Intact {
+                continue;
+            }
+            for q in 0..2 {
+                let (g, _) = bonds.gap(k, q, el);
+                let h = el.size[bonds.a[k] as usize];
+                assert!(g.norm() <= 1e-12 * h, "intact bond {k}: gap {g}");
+            }
+        }
+    }
+
+    /// A broken mesh line opens by duplicating its nodes. On a free conforming block of crossed
+    /// triangles moving rigidly, breaking every bond on the line x = 1 (cell edges from the
+    /// bottom to the top face) duplicates exactly the line's nodes (one copy each), conserves
+    /// total mass and momentum to 1e-12 relative, and leaves every other node shared. The two
+    /// pieces, then given opposite velocities ±0.1 m/s along x, move as rigid bodies: after 2,000
+    /// steps every element's strain is below 1e-12 and the crack has opened by 0.2 m/s × t
+    /// (1e-9 relative).
+    #[test]
+    fn broken_line_duplicates_its_nodes_and_frees_rigid_pieces() {
+        let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
+        let mut sys = with_failure(&mesh);
+        {
+            let nodes = sys.nodes_mut().unwrap();
+            for n in 0..nodes.len() {
+                nodes.v[n] = vec2(0.3, -0.2);
+            }
+        }
+        sys.sync_elements();
+        let n0 = sys.nodes().unwrap().len();
+        let (m0, p0) = totals(&sys);
+        let on_line = |p: Vec2| (p.x - 1.0).abs() < 1e-12;
+        let line: Vec<u32> = (0..sys.bonds().len())
+            .filter(|&k| {
+                let [a, b] = sys.bonds().ends[k];
+                on_line(a) && on_line(b)
+            })
+            .map(|k| k as u32)
+            .collect();
+        assert_eq!(line.len(), 4, "four cell edges on x = 1");
+        assert_eq!(sys.apply_fracture(&line, &[]), None);
+        let nodes = sys.nodes().unwrap();
+        let line_nodes = (0..n0).filter(|&n| on_line(nodes.reference[n])).count();
+        assert_eq!(
+            nodes.len(),
+            n0 + line_nodes,
+            "each node on the line copied once"
+        );
+        let (m1, p1) = totals(&sys);
+        assert!(relative(m1, m0) < 1e-12, "mass {m1} vs {m0}");
+        assert!(
+            (p1 - p0).norm() < 1e-12 * p0.norm(),
+            "momentum {p1} vs {p0}"
+        );
+        assert_conforming(&sys);
+        // Opposite velocities for the two pieces (by the side of each node's elements).
+        let side: Vec<Real> = {
+            let (nodes, el) = (sys.nodes().unwrap(), sys.elements());
+            (0..nodes.len())
+                .map(|n| {
+                    let e = nodes.incident[n][0] as usize;
+                    if el.ref_centroid[e].x < 1.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    }
+                })
+                .collect()
+        };
+        {
+            let nodes = sys.nodes_mut().unwrap();
+            for n in 0..nodes.len() {
+                nodes.v[n] = vec2(0.1 * side[n], 0.0);
+            }
+        }
+        sys.sync_elements();
+        sys.run(2_000).unwrap();
+        sys.compute_forces();
+        let el = sys.elements();
+        let worst = (0..el.len())
+            .map(|i| el.strain[i].norm())
+            .fold(0.0, Real::max);
+        assert!(worst < 1e-12, "strain {worst:e}");
+        let nodes = sys.nodes().unwrap();
+        let (lo, hi) = (0..nodes.len())
+            .filter(|&n| on_line(nodes.reference[n]) && nodes.reference[n].y == 0.0)
+            .fold((Real::INFINITY, -Real::INFINITY), |(lo, hi), n| {
+                (lo.min(nodes.x[n].x), hi.max(nodes.x[n].x))
+            });
+        let expected = 0.2 * sys.time();
+        eprintln!("crack opening {:.6e} m, expected {expected:.6e}", hi - lo);
+        assert!(relative(hi - lo, expected) < 1e-9, "opening {}", hi - lo);
+    }
+
+    /// A conforming split conserves mass and linear momentum to 1e-12 relative and keeps the mesh
+    /// conforming: on a block of jittered crossed triangles moving with an affine motion
+    /// (translation, stretch, spin rate), splits in shear of several interior triangles leave
+    /// every element a triangle whose F is the imposed one (1e-9), every intact bond with zero
+    /// gap, the areas summing to the block's (1e-12), and more elements than before (each split
+    /// adds one or two pieces plus one half per bisected neighbour).
+    #[test]
+    fn split_conserves_mass_momentum_and_conformity() {
+        let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
+        let mut sys = with_failure(&mesh);
+        let b = mat2(1.001, 2e-4, -3e-4, 0.999);
+        let bdot = mat2(0.3, -2.0, 1.5, -0.1);
+        {
+            let nodes = sys.nodes_mut().unwrap();
+            for n in 0..nodes.len() {
+                let x = nodes.reference[n];
+                nodes.x[n] = vec2(0.2, -0.1) + b * x;
+                nodes.v[n] = vec2(1.0, 0.5) + bdot * x;
+            }
+        }
+        sys.sync_elements();
+        let n0 = sys.elements().len();
+        let area0: Real = sys.elements().area.iter().sum();
+        let (m0, p0) = totals(&sys);
+        let splits: Vec<SplitRequest> = [5usize, 37, 66, 90, 121]
+            .iter()
+            .enumerate()
+            .map(|(k, &e)| {
+                let a = 0.4 + 0.9 * k as Real;
+                let d = |a: Real| vec2(a.cos(), a.sin());
+                SplitRequest {
+                    element: e as u32,
+                    mode: SplitMode::Shear,
+                    directions: (d(a), d(a + 1.0)),
+                }
+            })
+            .collect();
+        assert_eq!(sys.apply_fracture(&[], &splits), None);
+        let el = sys.elements();
+        assert!(
+            el.len() >= n0 + 2 * splits.len(),
+            "{} elements from {n0}",
+            el.len()
+        );
+        let area: Real = el.area.iter().sum();
+        assert!(relative(area, area0) < 1e-12, "area {area} vs {area0}");
+        let (m1, p1) = totals(&sys);
+        assert!(relative(m1, m0) < 1e-12, "mass {m1} vs {m0}");
+        assert!(
+            (p1 - p0).norm() < 1e-12 * p0.norm(),
+            "momentum {p1} vs {p0}"
+        );
+        for i in 0..el.len() {
+            assert_eq!(el.ref_polygon(i).len(), 3, "element {i}");
+            assert!((el.f[i] - b).norm() < 1e-9, "element {i}: F = {}", el.f[i]);
+        }
+        assert_conforming(&sys);
+        eprintln!(
+            "conforming splits: {} elements from {n0}, {} nodes",
+            el.len(),
+            sys.nodes().unwrap().len()
+        );
+    }
+}
