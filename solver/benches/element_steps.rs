@@ -15,6 +15,12 @@
 //!   18,300 half-edge points), timed after 2,000 steps; with the half-edge and the potential
 //!   contact.
 //!
+//! * `continuum_intact` / `continuum_plastic`: the paper's scene (B = 1 m, density 5) on the
+//!   cells of the calibrated model (mixed crossed triangles, jitter 0.2, logarithmic strain),
+//!   elastic with contact, and with plasticity and the paper's failure checks, for the bonded and
+//!   the conforming continuum. Each prints its step once, so simulated seconds per wall second
+//!   are `(element-steps/s) × dt / elements`.
+//!
 //! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
 
@@ -166,4 +172,44 @@ fn fragmenting(bencher: divan::Bencher, method: &str) {
         ContactMethod::HalfEdge
     };
     fragmenting_scene(bencher, method);
+}
+
+/// The paper's scene on the calibrated model's cells for `continuum`, elastic or not.
+fn continuum_scene(bencher: divan::Bencher, continuum: &str, plastic: bool) {
+    let mut scene = Scene::paper(1.0);
+    scene.mesh.density = 5.0;
+    scene.mesh.cells = Cells::Mixed;
+    scene.mesh.jitter = 0.2;
+    scene.numerics.strain = StrainMeasure::Log;
+    scene.mesh.continuum = match continuum {
+        "conforming" => solver::Continuum::Conforming,
+        _ => solver::Continuum::Bonded,
+    };
+    if !plastic {
+        scene = scene.elastic();
+    }
+    let mut sim = match Simulation::new(&scene) {
+        Ok(s) => s,
+        Err(e) => panic!("continuum scene invalid: {e}"),
+    };
+    let sys = sim.system_mut();
+    let dt = sys.time_step();
+    eprintln!(
+        "{continuum} ({}): {} elements, dt = {dt:.3e} s",
+        if plastic { "plastic" } else { "intact" },
+        sys.elements().len()
+    );
+    time_steps(bencher, sys, "continuum scene");
+}
+
+/// The calibrated cells, elastic with contact, bonded and conforming.
+#[divan::bench(args = ["bonded", "conforming"], sample_count = 10)]
+fn continuum_intact(bencher: divan::Bencher, continuum: &str) {
+    continuum_scene(bencher, continuum, false);
+}
+
+/// The calibrated cells with plasticity and failure checks, bonded and conforming.
+#[divan::bench(args = ["bonded", "conforming"], sample_count = 10)]
+fn continuum_plastic(bencher: divan::Bencher, continuum: &str) {
+    continuum_scene(bencher, continuum, true);
 }
