@@ -547,3 +547,67 @@ mod fracture {
         );
     }
 }
+
+/// The paper's scene on the conforming continuum (B = 1 m, the 60 m layer, mixed cells, jitter
+/// 0.2, logarithmic strain, density 5), elastic, undamped, for 0.05 s (5 mm of penetration). Claims:
+/// the run finishes with every history value finite and a positive force; the energy balance
+/// error is below 0.5% at every row (the bonded scene's test allows 2%); the contact never
+/// creates more than 1% of the work. Prints the mean pressure at 10 ms, where the bonded mixed
+/// cells give 1.676 MPa (README), for the note.
+#[test]
+fn paper_scene_conforming_elastic_run_closes_energy_balance() {
+    let mut scene = Scene::paper(1.0).elastic();
+    scene.mesh.cells = solver::Cells::Mixed;
+    scene.mesh.jitter = 0.2;
+    scene.mesh.density = 5.0;
+    scene.numerics.strain = solver::StrainMeasure::Log;
+    scene.mesh.continuum = solver::Continuum::Conforming;
+    scene.run.end_time = 0.05;
+    let mut sim = Simulation::new(&scene).unwrap();
+    let out = sim.run(&mut solver::observer::Silent);
+    assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
+    let last = *out.history.last().unwrap();
+    assert!(last.force > 0.0 && last.external_work > 0.0, "{last:?}");
+    let at_10ms = out
+        .history
+        .iter()
+        .min_by(|a, b| (a.time - 0.01).abs().total_cmp(&(b.time - 0.01).abs()))
+        .unwrap();
+    let worst = out
+        .history
+        .iter()
+        .map(|r| r.balance_error)
+        .fold(0.0, Real::max);
+    eprintln!(
+        "conforming paper scene: {} elements, {} steps of {:.3e} s, p(10 ms) = {:.4} MPa, p(50 ms) = {:.4} MPa, worst balance error {worst:.2e}",
+        out.counters.elements_start,
+        out.counters.steps,
+        out.counters.dt,
+        at_10ms.pressure / 1e6,
+        last.pressure / 1e6
+    );
+    for r in &out.history {
+        assert!(r.time.is_finite() && r.pressure.is_finite() && r.balance_error.is_finite());
+        assert!(
+            r.balance_error < 0.005,
+            "balance {} at t = {}",
+            r.balance_error,
+            r.time
+        );
+        assert!(
+            r.friction >= -0.01 * r.external_work.abs(),
+            "contact created energy at t = {}",
+            r.time
+        );
+    }
+}
+
+/// A conforming continuum needs triangles: `mesh.continuum = "conforming"` with square cells is
+/// refused, naming `mesh.continuum`.
+#[test]
+fn conforming_squares_are_refused() {
+    let mut scene = Scene::paper(1.0);
+    scene.mesh.continuum = solver::Continuum::Conforming;
+    let err = scene.validate().unwrap_err();
+    assert_eq!(err.field, "mesh.continuum", "{err}");
+}
