@@ -11,6 +11,11 @@
 //!    each element is then kicked and drifted at once ([`crate::integrator::Leapfrog::element`]):
 //!    its forces are complete, and one pass over the element arrays instead of two keeps the
 //!    memory traffic of large systems down.
+//!
+//! A conforming continuum ([`crate::nodes`]) skips the bond forces (its intact bonds carry none),
+//! checks its mesh lines on the consistent traction after stage 4, and integrates its nodes last:
+//! the element forces are scattered onto the nodes, the nodes kicked and drifted, and the elements
+//! placed from them again.
 
 use super::{MIN_DET_F, System};
 use crate::element::MAX_CELL;
