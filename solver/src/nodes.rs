@@ -266,7 +266,7 @@ impl Nodes {
             if fix & FIX_Y == 0 {
                 f.y = 0.0;
             }
-            r[usize::from(fix != FIX_X | FIX_Y)] += f;
+            r[usize::from(fix != (FIX_X | FIX_Y))] += f;
         }
         r
     }

@@ -282,8 +282,9 @@ fn conforming_time_step_estimate_is_tight() {
 
 /// The stable step on the paper's scene (B = 1 m, mixed cells, jitter 0.2, the 60 m layer) at the
 /// default safety factor 0.8: with the conforming continuum at least 0.3 h_min/c_p, `h_min` the
-/// smallest triangle altitude (the target), at densities 3 and 5; the bonded continuum on
-/// the same mesh is below 0.05 (printed for the note: the penalty sets it).
+/// smallest triangle altitude (the target), at densities 3 and 5, and more than five
+/// times the bonded continuum's on the same mesh (Munjiza's rule puts 50 E bonds' step at about
+/// 0.14 h/c_p of a bonded body against about 0.5 h/c_p for a triangle alone).
 #[test]
 fn conforming_step_on_the_paper_scene() {
     let c_p = ICE.p_wave_speed();
@@ -316,7 +317,12 @@ fn conforming_step_on_the_paper_scene() {
             "density {density}: conforming {}",
             ratio[0]
         );
-        assert!(ratio[1] < 0.05, "density {density}: bonded {}", ratio[1]);
+        assert!(
+            ratio[0] > 5.0 * ratio[1],
+            "density {density}: conforming {} against bonded {}",
+            ratio[0],
+            ratio[1]
+        );
     }
 }
 

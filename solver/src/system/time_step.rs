@@ -109,17 +109,7 @@ impl System {
             if el.mass[i] <= 0.0 || j_min <= 0.0 {
                 continue;
             }
-            // The tangential springs act across the normal ones, so the larger of the two
-            // bounds the face's energy: K_s/h per unit length, twice for an equal partner.
-            let shear = 2.0 * params.shear_stiffness / el.size[i];
-            let kappa = match params.method {
-                ContactMethod::HalfEdge => {
-                    ((2.0 * params.normal_stiffness).max(indenter) / el.size[i]).max(shear)
-                }
-                ContactMethod::Potential => {
-                    (params.normal_stiffness.max(0.5 * indenter) / h_min).max(shear)
-                }
-            };
+            let kappa = face_stiffness(params, indenter, el.size[i], h_min);
             w2 = w2.max(kappa * perimeter * (1.0 / el.mass[i] + arm * arm / j_min));
         }
         w2.sqrt()
@@ -166,15 +156,7 @@ impl System {
                 let e = b - a;
                 let len = e.norm();
                 let h = ((a - xc).x * e.y - (a - xc).y * e.x).abs() / len;
-                let shear = 2.0 * params.shear_stiffness / el.size[i];
-                let kappa = match params.method {
-                    ContactMethod::HalfEdge => {
-                        ((2.0 * params.normal_stiffness).max(indenter) / el.size[i]).max(shear)
-                    }
-                    ContactMethod::Potential => {
-                        (params.normal_stiffness.max(0.5 * indenter) / h).max(shear)
-                    }
-                };
+                let kappa = face_stiffness(params, indenter, el.size[i], h);
                 k_node[ids[k] as usize] += 0.5 * kappa * len;
                 k_node[ids[(k + 1) % 3] as usize] += 0.5 * kappa * len;
             }
@@ -406,4 +388,24 @@ fn start_hash(i: usize, k: usize) -> Real {
         ^ (k as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
     let x = (x ^ (x >> 31)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     ((x >> 11) as Real / (1u64 << 53) as Real) - 0.5
+}
+
+/// The traction stiffness κ (Pa/m) contact can put on a face of an element of size `size` whose
+/// centroid lies `h` from the face (the smallest such distance for a whole-element bound), with
+/// the rigid indenter's penalty `indenter`: `K_n/h` against an equal partner or `(K_ind/2)/h` for
+/// the potential, `2 K_n/size` or `K_ind/size` for the half-edge law; the tangential springs act
+/// across the normal ones, so the larger of that and `2 K_s/size` bounds the face's energy.
+fn face_stiffness(
+    params: &crate::contact::ContactParams,
+    indenter: Real,
+    size: Real,
+    h: Real,
+) -> Real {
+    let shear = 2.0 * params.shear_stiffness / size;
+    match params.method {
+        ContactMethod::HalfEdge => {
+            ((2.0 * params.normal_stiffness).max(indenter) / size).max(shear)
+        }
+        ContactMethod::Potential => (params.normal_stiffness.max(0.5 * indenter) / h).max(shear),
+    }
 }
