@@ -3,14 +3,18 @@
 //! 2 mm (t = 0.02 s) for squares at densities 3, 5, 6, 10, 20, crossed triangles at 3, 6 and mixed
 //! cells (jitter 0 and 0.2, logarithmic strain) at 3, 6 (and 12 with jitter); (2) on the paper's
 //! 60 m layer, the mean pressure at 10 ms for squares and mixed cells at densities 3, 6, 12.
-//! `cargo run --release -p indent-solver --example punch_stiffness` (a few minutes).
+//! `cargo run --release -p indent-solver --example punch_stiffness [bonded|conforming]` (a few
+//! minutes; the continuum of the triangles, bonded by default; squares are always bonded).
 use solver::observer::Silent;
-use solver::{Cells, Scene, Simulation, StrainMeasure};
+use solver::{Cells, Continuum, Scene, Simulation, StrainMeasure};
 
 /// The elastic punch on `cells` (`jitter`; mixed cells with the log strain) at `density`, on a
 /// square layer of `side` m (the paper's 60 m when `None`), run to `end` s.
 fn run(cells: Cells, jitter: f64, density: f64, side: Option<f64>, end: f64) -> (f64, f64) {
     let mut s = Scene::paper(1.0).elastic();
+    if cells != Cells::Squares && std::env::args().nth(1).as_deref() == Some("conforming") {
+        s.mesh.continuum = Continuum::Conforming;
+    }
     if let Some(side) = side {
         s.layer.thickness = side;
         s.layer.half_width = side;

@@ -29,7 +29,10 @@
 //! **Mixed crossed triangles** (`mesh.cells = "mixed"`: each cell fanned into triangles that share
 //! the cell's volumetric strain and plastic volumetric strain, fan vertices jittered) with the
 //! logarithmic strain form the mechanism, on a 20 m layer (doubling it to 40 m moves the Tresca
-//! plateau by 0.5%). At φ = 30° the layer needs a roller on its far side
+//! plateau by 0.5%). The tests below run them on the conforming continuum
+//! (`mesh.continuum = "conforming"`: the triangles share their nodes, no bond joins intact
+//! material), with a step 20 times the bonded continuum's; [`mixed_limit_load_is_penalty_independent`]
+//! checks that the bonded continuum of the same cells carries the same limit load. At φ = 30° the layer needs a roller on its far side
 //! ([`prandtl_domain_is_large_enough_with_a_roller`]): the associated flow dilates, and a free
 //! edge lets the layer spread.
 //!
@@ -42,7 +45,7 @@
 
 use solver::material::Mode;
 use solver::observer::{HistoryRow, Silent};
-use solver::{Cells, Damping, FarSide, Scene, Simulation, Status, StrainMeasure};
+use solver::{Cells, Continuum, Damping, FarSide, Scene, Simulation, Status, StrainMeasure};
 
 /// Prandtl's `c N_c` for cohesion `c` (Pa) and friction angle `phi_deg` (degrees), Pa.
 fn prandtl(c: f64, phi_deg: f64) -> f64 {
@@ -152,20 +155,20 @@ fn punch_pressure_falls_towards_prandtl_with_refinement() {
 /// and kept rising until the cells shared their plastic volumetric strain (1.40 c N_c on this
 /// layer at density 2 without corner levels, 1.08 with).
 ///
-/// Measured: work-equation pressure 1.071, 1.057 and 1.043 c N_c; contact pressure 1.083, 1.083
-/// and 1.061; balance error below 5e-3; 51, 100 and 249 s. The steps are equal (observed order
-/// 0.05), so the series is not yet in its asymptotic range and is not extrapolated. Global
-/// refinement does not lower it: without corner levels at 0.25 m/s, densities 2, 4 and 8 give
-/// 1.082, 1.079 and 1.073 (`examples/punch`). At 0.25 m/s an impact overshoot (1.15 at 0.8 cm)
-/// has not died out by 1.2 cm at the finer corners, and local damping takes 4–6% of the work
-/// instead of 2%. The bond penalty barely matters: 10, 50 and 500 E give 1.082, 1.082 and 1.111
-/// at density 2 without corner levels (0.25 m/s).
+/// Measured: work-equation pressure 1.069, 1.049 and 1.038 c N_c (observed order 1.01); contact
+/// pressure 1.084, 1.057 and 1.040; balance error below 3.3e-3; 2.8, 6.6 and 14.7 s. The bonded
+/// continuum of the same cells gave 1.071, 1.057 and 1.043 (order 0.05, not yet asymptotic;
+/// first-order dissipation booking) and contact pressures 1.083, 1.083 and 1.061, in 51, 100 and
+/// 249 s. On the bonded continuum global refinement did not lower it either: without corner levels
+/// at 0.25 m/s, densities 2, 4 and 8 gave 1.082, 1.079 and 1.073 (`examples/punch`). At 0.25 m/s
+/// an impact overshoot (1.15 at 0.8 cm) has not died out by 1.2 cm at the finer corners, and local
+/// damping takes 4–6% of the work instead of 2%.
 #[test]
 fn prandtl_bearing_capacity() {
     let (p, c) = corner_series(30.0, [0, 1, 2], 0.125, (0.012, 0.018), 0.002);
     assert!(p[0] > p[1] && p[1] > p[2], "not converging: {p:?}");
     assert!(
-        c[2] < c[0],
+        c[0] > c[1] && c[1] > c[2],
         "contact pressure not lowered by refinement: {c:?}"
     );
     assert!(c[2] > 1.0, "contact pressure below c N_c: {c:?}");
@@ -190,8 +193,9 @@ fn prandtl_factors() {
 /// The limit-load scene on the continuum that can flow: a smooth punch (no contact friction or
 /// adhesion) on a 20 m × 20 m rate-independent, non-softening Mohr–Coulomb layer of friction angle
 /// `phi_deg` (the paper's c; no tension cut-off below the Mohr–Coulomb apex), mixed crossed
-/// triangles with fan vertices jittered by 0.2, logarithmic strain, local damping 0.8, bond
-/// penalty `penalty` E, 1 m/s, run to `penetration` with history every 5 mm.
+/// triangles with fan vertices jittered by 0.2 on the conforming continuum, logarithmic strain,
+/// local damping 0.8, bond penalty `penalty` E (it acts only where a continuum is bonded), 1 m/s,
+/// run to `penetration` with history every 5 mm.
 fn flowing(phi_deg: f64, density: f64, penalty: f64, penetration: f64) -> Scene {
     let mut s = scene(density, 1.0, penetration);
     s.plastic.friction_deg = phi_deg;
@@ -204,6 +208,7 @@ fn flowing(phi_deg: f64, density: f64, penalty: f64, penetration: f64) -> Scene 
     s.mesh.jitter = 0.2;
     s.numerics.strain = StrainMeasure::Log;
     s.bond.penalty_factor = penalty;
+    s.mesh.continuum = Continuum::Conforming;
     s.run.output_interval = 0.005;
     s
 }
@@ -327,12 +332,12 @@ fn corner_series(
 /// * the contact pressure falls monotonically too and stays above (2 + π)c;
 /// * the energy balance closes within 1% throughout.
 ///
-/// Measured: work-equation pressure 1.076, 1.049 and 1.032 (2 + π)c, observed order 0.71,
-/// Richardson-extrapolated 1.005; contact pressure 1.099, 1.074 and 1.057; balance error below
-/// 2e-3. The gap between the two pressures is Cundall's local damping (about 3% of the work),
-/// which the quasi-static limit removes. Without corner refinement the work-equation pressure is
-/// 1.13; with a fourth level it barely moves (`examples/punch`: 1.022 → 1.020 on a free far side),
-/// so the base density 2 then bounds it.
+/// Measured: work-equation pressure 1.055, 1.021 and 1.004 (2 + π)c, observed order 0.95; contact
+/// pressure 1.078, 1.045 and 1.030; balance error below 2.4e-4; 0.8, 2.0 and 4.5 s. The gap
+/// between the two pressures is Cundall's local damping, which the quasi-static limit removes.
+/// The bonded continuum of the same cells gave 1.076, 1.049 and 1.032 (order 0.71; its plastic
+/// power then booked with the first-order `½(σ_tr + σ_new) : Δεp`, see `tests/material.rs`) and
+/// contact pressures 1.099, 1.074 and 1.057, at 20 times the steps.
 #[test]
 fn tresca_limit_converges_at_the_corner() {
     let (p, c) = corner_series(0.0, [1, 2, 3], 0.3, (0.003, 0.006), 0.001);
@@ -353,9 +358,10 @@ fn tresca_limit_converges_at_the_corner() {
 ///   monotonically too;
 /// * at density 8 the peak is below 1.11 and the plastic power below 1.08 times (2 + π)c.
 ///
-/// Measured: peaks 1.168, 1.117 and 1.099 × (2 + π)c (observed order 1.5, extrapolated 1.09);
-/// plastic power 1.121, 1.080 and 1.068. The density-8 bounds sit about 1% above the measured
-/// values, as regression guards. At this stiffness the load is not the small-deformation limit
+/// Measured: peaks 1.159, 1.115 and 1.101 × (2 + π)c (observed order 1.65); plastic power 1.088,
+/// 1.058 and 1.048; 1.5, 6.4 and 42 s. The density-8 bounds sit about 1% above the measured
+/// values, as regression guards. (The bonded continuum of the same cells: peaks 1.168, 1.117 and
+/// 1.099, plastic power 1.121, 1.080 and 1.068 with the first-order dissipation booking.) At this stiffness the load is not the small-deformation limit
 /// ([`tresca_limit_converges_at_the_corner`] is): the pressure under the inner 70% of the punch
 /// is (2 + π)c to 0.1% at 5 cm (`examples/punch` with `PROFILE=1`), and the excess sits
 /// under the outer 0.1 m, where the material is pushed round the corner and up the punch side.
@@ -404,7 +410,7 @@ fn mixed_tresca_plateau_converges() {
     );
     assert!(peaks[2] < 1.11 * reference, "density 8: {}", peaks[2]);
     assert!(
-        powers[2] < 1.08 * reference,
+        powers[2] < 1.06 * reference,
         "density 8 plastic power: {}",
         powers[2]
     );
@@ -416,10 +422,10 @@ fn mixed_tresca_plateau_converges() {
 /// the limit-load study. With a free far side (a floe of half-width 20 m) the dilation pushes
 /// the edge out and the same punch carries at least 8% less.
 ///
-/// Measured: 57.64 and 57.49 MPa (1.275 and 1.272 c N_c, −0.3%, peaks at 8 and 9 cm) with the
-/// roller; 48.5 MPa (1.073) on the free 20 m layer. At the paper's stiffness the pressure
+/// Measured: 58.02 and 57.73 MPa (1.283 and 1.277 c N_c, −0.5%, peaks at 8 and 9 cm) with the
+/// roller; 49.4 MPa (1.092) on the free 20 m layer (bonded continuum: 57.64, 57.49 and 48.5 MPa). At the paper's stiffness the pressure
 /// reaches c N_c only after 4–5 cm, when the geometry has changed: the classical value is checked
-/// on a stiffer layer ([`prandtl_limit_converges_at_the_corner`]). Before the mixed cells shared
+/// on a stiffer layer ([`prandtl_bearing_capacity`]). Before the mixed cells shared
 /// their plastic volumetric strain the roller runs rose to 1.432 and 1.428 and kept rising.
 #[test]
 fn prandtl_domain_is_large_enough_with_a_roller() {
@@ -457,8 +463,8 @@ fn prandtl_domain_is_large_enough_with_a_roller() {
 /// 1% on average, because an isochoric shear γ has `tr(U − I) ≈ γ²/4`, which the deviatoric
 /// plastic strain leaves to the elastic strain, and the cell then shrinks to cancel it.
 ///
-/// Measured: −0.0010 on average and −0.0016 at most with log (10 cells); −0.046 on average and
-/// −0.086 at most with Biot (11 cells). (The cell's area `Σ A det F` itself may grow by a few per
+/// Measured: −0.0010 on average and −0.0016 at most with log (10 cells); −0.045 on average and
+/// −0.099 at most with Biot (12 cells) (bonded continuum: −0.046 and −0.086 with Biot). (The cell's area `Σ A det F` itself may grow by a few per
 /// cent, up to 1.8% here, since only the mean of the triangles' `ln det F` is constrained and the
 /// exponential is convex.) On plain crossed triangles (no mixing, each triangle its own cell) the
 /// mean area of the flowing elements is 0.999 (log) and 0.946 (Biot), and the Biot punch falls to
@@ -512,21 +518,24 @@ fn log_strain_keeps_plastic_flow_isochoric() {
     );
 }
 
-/// Penalty independence of the limit load: the plastic power per unit punch speed, `(dD/dδ)/b`
-/// (D the plastic dissipation, δ the penetration, b the half-width) over 3–5 cm, changes by less
-/// than 3% when the bond penalty goes from 20 E to 200 E (Tresca, density 4, mixed crossed
-/// triangles).
+/// The bonded continuum carries the limit load of the conforming one, whatever its penalty: the
+/// plastic power per unit punch speed, `(dD/dδ)/b` (D the plastic dissipation, δ the
+/// penetration, b the half-width) over 3–5 cm (Tresca, density 4, mixed crossed triangles), on the
+/// bonded continuum at bond penalties 20 E and 200 E, is within 3% of the conforming continuum's,
+/// which has no penalty in intact material (the limit of an infinitely stiff bond), and the two
+/// penalties are within 3% of each other.
 ///
-/// Measured: 8.593 and 8.588 MPa (−0.06%); the mean contact pressure over the last 2.5 cm moves
-/// by 0.6% (8.73 → 8.78 MPa). Over 50 → 500 E the plastic power moves by 0.2% (8.80, 8.81 MPa)
-/// and the contact pressure by 7%: that part is not the continuum but Cundall's local damping,
-/// which dissipates the stiffer bonds' high-frequency motion (5.6% of the work at 50 E, 9% at
-/// 500 E).
+/// Measured: conforming 8.456 MPa; bonded 8.580 and 8.579 MPa at 20 and 200 E (+1.5%, −0.01%
+/// between the penalties); the mean contact pressure over the last 2.5 cm is 8.768 MPa on the
+/// conforming continuum and 8.73 and 8.78 MPa on the bonded one. (Before the dissipation was
+/// booked as `σ_new : Δεp` the bonded plastic power read 8.593 and 8.588 MPa; over 50 → 500 E
+/// it moved by 0.2% and the contact pressure by 7%, which is Cundall's local damping taking the
+/// stiffer bonds' high-frequency motion, 5.6% of the work at 50 E and 9% at 500 E.)
 #[test]
 fn mixed_limit_load_is_penalty_independent() {
-    let mut power = Vec::new();
-    for penalty in [20.0, 200.0] {
-        let s = flowing(0.0, 4.0, penalty, 0.05);
+    let run = |continuum: Continuum, penalty: f64| {
+        let mut s = flowing(0.0, 4.0, penalty, 0.05);
+        s.mesh.continuum = continuum;
         let b = 0.5 * s.indenter.width;
         let mut sim = Simulation::new(&s).unwrap();
         let mut at = Vec::new();
@@ -542,14 +551,23 @@ fn mixed_limit_load_is_penalty_independent() {
         let n = force.len();
         let late = force[n / 2..].iter().sum::<f64>() / (n - n / 2) as f64;
         eprintln!(
-            "penalty {penalty} E: plastic power pressure {:.3} MPa, mean contact pressure over the second half {:.3} MPa",
+            "{continuum:?}, penalty {penalty} E: plastic power pressure {:.3} MPa, mean contact pressure over the second half {:.3} MPa, {n} steps",
             p / 1e6,
             late / 1e6
         );
-        power.push(p);
-    }
+        p
+    };
+    let conforming = run(Continuum::Conforming, 50.0);
+    let soft = run(Continuum::Bonded, 20.0);
+    let stiff = run(Continuum::Bonded, 200.0);
     assert!(
-        (power[1] / power[0] - 1.0).abs() < 0.03,
-        "penalty dependence: {power:?}"
+        (stiff / soft - 1.0).abs() < 0.03,
+        "penalty dependence: {soft} at 20 E, {stiff} at 200 E"
     );
+    for (penalty, p) in [(20, soft), (200, stiff)] {
+        assert!(
+            (p / conforming - 1.0).abs() < 0.03,
+            "bonded at {penalty} E: {p}, conforming {conforming}"
+        );
+    }
 }

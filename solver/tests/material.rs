@@ -525,3 +525,68 @@ fn update_is_rotation_equivariant() {
         }
     }
 }
+
+/// In-plane double contraction `a : b` of two symmetric tensors, the work of a stress on a
+/// strain increment in plane strain (ε_zz = 0, so σ_zz does no work).
+fn ddot(a: &Mat2, b: &Mat2) -> Real {
+    a[(0, 0)] * b[(0, 0)] + a[(1, 1)] * b[(1, 1)] + 2.0 * a[(0, 1)] * b[(0, 1)]
+}
+
+/// Energy balance of one element under a strain path that goes well into plastic flow: the
+/// dissipation the return mapping books, `σ_new : Δεp` per return (the stress it ends on times the
+/// plastic increment, the backward-Euler dissipation), plus the stored energy `½ σ : (ε − εp)`,
+/// equals the work the stresses do, integrated by the trapezoid rule `Σ ½(σ_{k−1} + σ_k) : Δε`
+/// as the explicit integrator does. Path: pure shear on a confining mean of −4 MPa, from zero
+/// strain to 10 times the yield shear strain, rate-independent Mohr–Coulomb (φ = 30°, associated,
+/// dilating), softening off, in `n` equal increments. Claim: the relative mismatch
+/// `|W − ψ − D| / W` is below 1e-3 at n = 20 (two increments to yield) and below 1e-6 at
+/// n = 2000, and falls faster than first order (by more than 1000 for the 100 times smaller
+/// increment). The error left is the work of the elastic strain that changes within a plastic
+/// increment (`½ C Δεp : Δεe` per return), which steady flow does not have.
+///
+/// Measured: 1.4e-4 and 3.7e-8. The earlier booking, `½(σ_trial + σ_new) : Δεp` (the elastic
+/// energy a return releases at fixed total strain), overcounts by `½ Δεp : C : Δεp` per return, a
+/// first-order error: 4.3e-2 and 4.3e-4 here, and 3–6% of the energy in the conforming
+/// continuum's stiff limit-load runs, whose steps are 20 times the bonded continuum's.
+#[test]
+fn return_mapping_dissipation_closes_the_work_balance() {
+    let p = rate_independent(false);
+    let base = shear_strain(-4e6, 0.0);
+    let yield_shear = 3.2e6 / (2.0 * ICE.shear_modulus());
+    let run = |n: usize| {
+        let mut state = PlasticState::default();
+        let (mut work, mut sig_old, mut eps_old) = (0.0, Mat2::zeros(), Mat2::zeros());
+        let mut booked_old_rule = 0.0;
+        for k in 0..=n {
+            let g = 10.0 * yield_shear * k as Real / n as Real;
+            let eps = base + mat2(0.0, g, g, 0.0);
+            let trial = ICE.stress(&state.elastic_strain(&eps));
+            let before = state.plastic_strain;
+            let sig = p.update(&ICE, &eps, 1e-3, 1.0, &mut state);
+            booked_old_rule += 0.5 * ddot(&(trial + sig), &(state.plastic_strain - before));
+            if k > 0 {
+                work += 0.5 * ddot(&(sig_old + sig), &(eps - eps_old));
+            }
+            (sig_old, eps_old) = (sig, eps);
+        }
+        let stored = 0.5 * ddot(&sig_old, &state.elastic_strain(&eps_old));
+        // The work from the unstressed state to the base strain is elastic: ψ(base).
+        let w = work + 0.5 * ddot(&ICE.stress(&base), &base);
+        (
+            (w - stored - state.dissipation).abs() / w,
+            (w - stored - booked_old_rule).abs() / w,
+        )
+    };
+    let (coarse, coarse_old) = run(20);
+    let (fine, fine_old) = run(2000);
+    println!(
+        "|W − ψ − D| / W: {coarse:.2e} (n = 20), {fine:.2e} (n = 2000); with ½(σ_tr + σ_new) : Δεp: \
+         {coarse_old:.2e}, {fine_old:.2e}"
+    );
+    assert!(coarse < 1e-3, "n = 20: {coarse:.3e}");
+    assert!(fine < 1e-6, "n = 2000: {fine:.3e}");
+    assert!(
+        fine < 1e-3 * coarse,
+        "not better than first order: {fine} vs {coarse}"
+    );
+}

@@ -188,9 +188,13 @@ pub struct PlasticState {
     pub softened: bool,
     /// Accumulated equivalent plastic strain `Σ sqrt(2/3 Δεp : Δεp)`, −.
     pub equivalent_plastic_strain: Real,
-    /// Accumulated plastic dissipation per unit volume, J/m³: each return books
-    /// `½ (σ_tr + σ_new) : Δεp`, the elastic energy it releases at fixed total strain, so the
-    /// stored energy `½ σ : (ε − εp)` plus this closes the energy balance of the elastic predictor.
+    /// Accumulated plastic dissipation per unit volume, J/m³: each return books `σ_new : Δεp`,
+    /// the backward-Euler dissipation of the stress it ends on, so the stored energy
+    /// `½ σ : (ε − εp)` plus this equals the trapezoidal work of the stresses the integrator
+    /// applies to second order in the increment (`tests/material.rs`). (The elastic energy a
+    /// return releases at fixed total strain, `½ (σ_tr + σ_new) : Δεp`, overcounts by
+    /// `½ Δεp : C : Δεp` per return: first order, and 3–6% of the energy at the conforming
+    /// continuum's steps.)
     pub dissipation: Real,
 }
 
@@ -605,8 +609,7 @@ impl Plastic {
         ];
         state.plastic_strain += d_eps;
         state.equivalent_plastic_strain += ((2.0 / 3.0) * (e[0] * e[0] + e[1] * e[1])).sqrt();
-        state.dissipation +=
-            0.5 * ((sig_tr[0] + sig_new[0]) * e[0] + (sig_tr[1] + sig_new[1]) * e[1]);
+        state.dissipation += sig_new[0] * e[0] + sig_new[1] * e[1];
         elastic.stress(&state.elastic_strain(strain))
     }
 
