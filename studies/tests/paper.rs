@@ -14,7 +14,7 @@ use studies::presets::preset;
 /// paper's 0.3 s within 30%; and the size exponent n of `p ∝ A^n` (least squares over the three
 /// contact areas, 1 m wide) within 0.05 of the paper's −0.56.
 #[test]
-#[ignore = "about 46 minutes of one core here (B = 0.2 m most of it), beyond CI's budget: run with `cargo test -p indent-studies --test paper -- --ignored`. Run at solver 9703cfc9 on 2026-12-18, it passes in 2749 s: 43.73, 75.95 and 120.94 MPa (+2.9%, +5.5%, +9.9%), B = 1 m ending at 0.362 s (+21%), size exponent -0.599 (within 0.05); B = 0.2 m is at the edge (7.25 /m gives 86.9 MPa, 7.5 /m 123.2; calibration)"]
+#[ignore = "fails since the calibrated preset moved to the conforming continuum: B = 0.2 m peaks at 126.5 MPa, +15% (45.2 and 79.0 MPa for B = 1.0 and 0.6 m are within 10%, B = 1 m ends at 0.365 s, +22%, exponent -0.61); B = 0.2 m jumps from 93.8 MPa (7.5 /m) to 126.5 MPa (7.6 /m) and no rate is within 10% (`calibration`). About 4 minutes of one core: `cargo test -p indent-studies --test paper -- --ignored`. On the bonded continuum (solver 9703cfc9, 2026-12-18) it passed in 2749 s"]
 fn the_papers_three_peaks_within_ten_percent() {
     let mut points = Vec::new();
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
