@@ -326,6 +326,44 @@ fn conforming_step_on_the_paper_scene() {
     }
 }
 
+/// The stable step of the calibrated preset's cells (mixed, jitter 0.2) on the conforming
+/// continuum, for each of the paper's widths B = 1.0, 0.6 and 0.2 m at mesh densities 5, 10 and
+/// 20 (the `mesh-peak` range), at the default safety factor 0.8 with contact on: at least
+/// 0.3 h_min/c_p everywhere, `h_min` the smallest triangle altitude (the target).
+///
+/// Measured (c_p Δt/h_min at densities 5, 10, 20): B = 1.0 m 0.572, 0.581, 0.615; B = 0.6 m
+/// 0.570, 0.599, 0.606; B = 0.2 m 0.629, 0.606, 0.608 (3,500 to 20,550 elements). The bonded
+/// continuum's calibrated cases ran at 0.017 h/c_p of the punch's cell.
+#[test]
+fn conforming_step_for_every_width_and_density() {
+    let c_p = ICE.p_wave_speed();
+    let mut worst = Real::INFINITY;
+    for width in [1.0, 0.6, 0.2] {
+        for density in [5.0, 10.0, 20.0] {
+            let mut scene = Scene::paper(width);
+            scene.mesh.cells = solver::Cells::Mixed;
+            scene.mesh.jitter = 0.2;
+            scene.mesh.density = density;
+            scene.mesh.continuum = solver::Continuum::Conforming;
+            let mut sim = Simulation::new(&scene).unwrap();
+            let sys = sim.system_mut();
+            let dt = sys.time_step();
+            let el = sys.elements();
+            let h_min = (0..el.len())
+                .map(|i| 2.0 * el.step_measure(i))
+                .fold(Real::INFINITY, Real::min);
+            let ratio = c_p * dt / h_min;
+            eprintln!(
+                "B = {width} m, density {density}: {} elements, dt = {dt:.3e} s, h_min = {h_min:.4} m, c_p dt / h_min = {ratio:.3}",
+                el.len()
+            );
+            assert!(ratio >= 0.3, "B = {width}, density {density}: {ratio}");
+            worst = worst.min(ratio);
+        }
+    }
+    eprintln!("smallest c_p dt / h_min: {worst:.3}");
+}
+
 /// A uniform affine field imposed on the nodes of the conforming irregular mesh places every
 /// element with exactly that deformation gradient (1e-12) and corotated stress `C : (U − I)`
 /// (1e-9 relative), and zeroes every bond gap (1e-12 of the element size): intact bonds of a

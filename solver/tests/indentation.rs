@@ -8,7 +8,7 @@
 
 use solver::math::{Real, Vec2};
 use solver::observer::{HistoryRow, Silent};
-use solver::{Scene, Simulation, Status};
+use solver::{Cells, Continuum, Scene, Simulation, Status, StrainMeasure};
 use std::f64::consts::FRAC_2_PI;
 use std::sync::OnceLock;
 
@@ -235,6 +235,10 @@ struct LayerRun {
     penetration: Real,
     /// Vertical force of the layer on the indenter, N/m.
     force: Real,
+    /// Its mean over the last output interval (1 ms), N/m.
+    mean_force: Real,
+    /// The penetration at the middle of that interval, m.
+    mean_penetration: Real,
     /// Contact points on the indenter face, sorted by x: (x m, normal force N/m, length m).
     points: Vec<(Real, Real, Real)>,
 }
@@ -243,34 +247,106 @@ const DENSITIES: [Real; 3] = [5.0, 10.0, 20.0];
 
 /// The runs at densities 5, 10, 20 shared by the convergence and pressure-profile tests: B = 1 m on
 /// a 5 m × 5 m layer (the paper's fine zone, a smaller graded far field, so density 20 costs ≈ 5 s),
-/// 0.02 s at 0.1 m/s (2 mm of penetration).
-fn layer_runs() -> &'static [LayerRun] {
-    static RUNS: OnceLock<Vec<LayerRun>> = OnceLock::new();
-    RUNS.get_or_init(|| {
+/// 0.02 s at 0.1 m/s (2 mm of penetration); on the paper's squares (bonded), or with `conforming`
+/// on the calibrated preset's cells (mixed crossed triangles, jitter 0.2, logarithmic strain) on
+/// the conforming continuum.
+fn layer_runs_on(conforming: bool) -> &'static [LayerRun] {
+    static BONDED: OnceLock<Vec<LayerRun>> = OnceLock::new();
+    static CONFORMING: OnceLock<Vec<LayerRun>> = OnceLock::new();
+    let cache = if conforming { &CONFORMING } else { &BONDED };
+    cache.get_or_init(|| {
         DENSITIES
             .iter()
             .map(|&density| {
                 let mut scene = small_layer(5.0, density);
                 scene.run.end_time = 0.02;
-                let mut sim = Simulation::new(&scene).unwrap();
-                let out = sim.run(&mut Silent);
-                assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
-                let contacts = sim.system().contacts().unwrap();
-                let mut points = contacts.indenter().points.clone();
-                points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                LayerRun {
-                    density,
-                    elements: out.counters.elements_start,
-                    steps: out.counters.steps,
-                    dt: out.counters.dt,
-                    wall: out.counters.wall_seconds,
-                    penetration: sim.penetration(),
-                    force: contacts.indenter().force.y,
-                    points,
+                if conforming {
+                    scene.mesh.cells = Cells::Mixed;
+                    scene.mesh.jitter = 0.2;
+                    scene.numerics.strain = StrainMeasure::Log;
+                    scene.mesh.continuum = Continuum::Conforming;
+                }
+                if conforming {
+                    conforming_run(&scene, density)
+                } else {
+                    let mut sim = Simulation::new(&scene).unwrap();
+                    let out = sim.run(&mut Silent);
+                    assert_eq!(out.status, Status::Finished, "{:?}", out.reason);
+                    let contacts = sim.system().contacts().unwrap();
+                    let last = out.history.last().unwrap();
+                    let interval = scene.run.output_interval;
+                    let mut points = contacts.indenter().points.clone();
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    LayerRun {
+                        density,
+                        elements: out.counters.elements_start,
+                        steps: out.counters.steps,
+                        dt: out.counters.dt,
+                        wall: out.counters.wall_seconds,
+                        penetration: sim.penetration(),
+                        force: contacts.indenter().force.y,
+                        mean_force: last.pressure_mean * 0.5 * scene.indenter.width,
+                        mean_penetration: sim.penetration()
+                            - 0.5 * interval * scene.indenter.velocity,
+                        points,
+                    }
                 }
             })
             .collect()
     })
+}
+
+/// A conforming run of `scene` to its end time, stepped by hand so that the contact points'
+/// forces can be averaged over its last output interval (1 ms, about 100 to 500 steps): the
+/// lumped nodes under the stiff contact penalty ring at the step's frequency, undamped, so one
+/// instant's point forces scatter by several per cent about their mean. `points` then holds the
+/// mean force of each point (the points are the face nodes in contact, sorted by x; a sample
+/// whose number of points differs from the last instant's is left out).
+fn conforming_run(scene: &Scene, density: Real) -> LayerRun {
+    let mut sim = Simulation::new(scene).unwrap();
+    let start = std::time::Instant::now();
+    let (end, interval) = (scene.run.end_time, scene.run.output_interval);
+    let mut samples: Vec<Vec<(Real, Real, Real)>> = Vec::new();
+    let (mut force_sum, mut pen_sum, mut n) = (0.0, 0.0, 0.0);
+    while sim.system().time() < end {
+        sim.system_mut().step().unwrap();
+        if sim.system().time() >= end - interval {
+            let c = sim.system().contacts().unwrap().indenter();
+            let mut p = c.points.clone();
+            p.sort_by(|a, b| a.0.total_cmp(&b.0));
+            samples.push(p);
+            force_sum += c.force.y;
+            pen_sum += sim.penetration();
+            n += 1.0;
+        }
+    }
+    let last = samples.last().unwrap().clone();
+    let same: Vec<&Vec<(Real, Real, Real)>> =
+        samples.iter().filter(|p| p.len() == last.len()).collect();
+    let points = (0..last.len())
+        .map(|j| {
+            let f = same.iter().map(|p| p[j].1).sum::<Real>() / same.len() as Real;
+            (last[j].0, f, last[j].2)
+        })
+        .collect();
+    let sys = sim.system_mut();
+    LayerRun {
+        density,
+        elements: sys.elements().len(),
+        steps: sys.steps(),
+        dt: sys.time_step(),
+        wall: start.elapsed().as_secs_f64(),
+        penetration: sim.penetration(),
+        force: sim.system().contacts().unwrap().indenter().force.y,
+        mean_force: force_sum / n,
+        mean_penetration: pen_sum / n,
+        points,
+    }
+}
+
+/// The squares' runs ([`layer_runs_on`]).
+fn layer_runs() -> &'static [LayerRun] {
+    layer_runs_on(false)
 }
 
 /// Mesh convergence of the elastic force–penetration response: the secant stiffness k = F/d at
@@ -284,8 +360,28 @@ fn layer_runs() -> &'static [LayerRun] {
 /// must change the answer by less than the penalty model does.
 #[test]
 fn elastic_force_penetration_converges_with_mesh() {
-    let runs = layer_runs();
-    let k: Vec<Real> = runs.iter().map(|r| r.force / r.penetration).collect();
+    let scene = Scene::paper(1.0).elastic();
+    let m = scene.material.p_wave_modulus();
+    let pb = scene.bond.penalty_factor * scene.material.young;
+    force_penetration_converges(layer_runs(), m / (m + pb), false);
+}
+
+/// The claims of [`elastic_force_penetration_converges_with_mesh`] on `runs`: the secant
+/// stiffnesses are finite and positive, their differences shrink with refinement, and the finest
+/// one is below `bound` of k20; returns the stiffnesses, coarse to fine. With `mean` the stiffness
+/// is the mean force over the last output interval over the penetration at its middle, else the
+/// force and penetration at the end.
+fn force_penetration_converges(runs: &[LayerRun], bound: Real, mean: bool) -> Vec<Real> {
+    let k: Vec<Real> = runs
+        .iter()
+        .map(|r| {
+            if mean {
+                r.mean_force / r.mean_penetration
+            } else {
+                r.force / r.penetration
+            }
+        })
+        .collect();
     for (r, k) in runs.iter().zip(&k) {
         eprintln!(
             "density {:>2}: {} elements, {} steps of dt = {:.4e} s, wall {:.2} s, \
@@ -311,10 +407,6 @@ fn elastic_force_penetration_converges_with_mesh() {
         100.0 * (k[1] / extrapolated - 1.0),
         100.0 * (k[2] / extrapolated - 1.0)
     );
-    let scene = Scene::paper(1.0).elastic();
-    let m = scene.material.p_wave_modulus();
-    let pb = scene.bond.penalty_factor * scene.material.young;
-    let bound = m / (m + pb);
     assert!(k.iter().all(|k| k.is_finite() && *k > 0.0), "{k:?}");
     assert!(
         d1.abs() > d2.abs(),
@@ -326,6 +418,7 @@ fn elastic_force_penetration_converges_with_mesh() {
         100.0 * d2.abs() / k[2],
         100.0 * bound
     );
+    k
 }
 
 /// Mean pressure of the points in `lo·b ≤ x < hi·b` (total force over total tributary length).
@@ -352,6 +445,33 @@ fn band_pressure(points: &[(Real, Real, Real)], b: Real, lo: Real, hi: Real) -> 
 /// 0.641 decreases from density 5 to 10 to 20).
 #[test]
 fn flat_punch_pressure_concentrates_at_edge() {
+    punch_profile_is_sadowskys(layer_runs());
+}
+
+/// Sadowsky's band-mean pressures over the mean, for the five 20% bands of the half-width (centre
+/// to edge), and the bands' bounds: `(2/π)(asin hi − asin lo)/(hi − lo)`.
+fn sadowsky_bands() -> ([Real; 6], Vec<Real>) {
+    let bands: [Real; 6] = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
+    let analytic = bands
+        .windows(2)
+        .map(|w| FRAC_2_PI * (w[1].asin() - w[0].asin()) / (w[1] - w[0]))
+        .collect();
+    (bands, analytic)
+}
+
+/// The band-mean pressures of a run over its mean pressure (Σ point force / b), centre to edge.
+fn band_profile(r: &LayerRun, b: Real, bands: &[Real; 6]) -> Vec<Real> {
+    let total: Real = r.points.iter().map(|p| p.1).sum();
+    let mean = total / b;
+    bands
+        .windows(2)
+        .map(|w| band_pressure(&r.points, b, w[0], w[1]) / mean)
+        .collect()
+}
+
+/// The claims of [`flat_punch_pressure_concentrates_at_edge`] on `runs`; returns the inner
+/// band's distance to the analytic ratio at each density, coarse to fine.
+fn punch_profile_is_sadowskys(runs: &[LayerRun]) -> Vec<Real> {
     let b = 0.5 * Scene::paper(1.0).indenter.width;
     let bands: [Real; 6] = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
     let analytic: Vec<Real> = bands
@@ -360,7 +480,7 @@ fn flat_punch_pressure_concentrates_at_edge() {
         .collect();
     eprintln!("analytic band pressure / mean: {analytic:.3?}");
     let mut distances = Vec::new();
-    for r in layer_runs() {
+    for r in runs {
         let total: Real = r.points.iter().map(|p| p.1).sum();
         let mean = total / b;
         let profile: Vec<Real> = bands
@@ -409,4 +529,58 @@ fn flat_punch_pressure_concentrates_at_edge() {
         distances.windows(2).all(|w| w[1] < w[0]),
         "centre / mean does not approach the analytic value: {distances:?}"
     );
+    distances
+}
+
+/// Sadowsky's punch on the conforming continuum (the calibrated preset's cells: mixed crossed
+/// triangles, jitter 0.2, logarithmic strain; the 5 m layer at densities 5, 10, 20, 2 mm; forces
+/// averaged over the last millisecond, see [`conforming_run`]). Claims:
+/// * the secant stiffness converges: its differences shrink with refinement, and the finest is
+///   below 1% (no bond compliance is left to bound it by, as the squares' 3.1% is);
+/// * the pressure profile is Sadowsky's `p ∝ 1/sqrt(b² − x²)`: at densities 10 and 20 each of the
+///   five 20% band pressures over the mean is within 5% of the analytic 0.641, 0.669, 0.738,
+///   0.903 and 2.048, and the largest band error falls from density 10 to 20. (At density 5 a
+///   band holds one or two contact points, so the band means sample single nodal forces; it is
+///   printed, not checked.)
+///
+/// Measured: secant stiffness 1.2604, 1.2644 and 1.2619 GN/m² (+0.32%, −0.20%; the squares'
+/// 1.391, 1.341 and 1.324 lock; bonded triangles are 3% softer, 1.20–1.24, the bond compliance
+/// M/(M + p_b) = 3.1%). Band ratios at density 10: 0.643, 0.642, 0.737, 0.926, 2.051 (largest
+/// error 4.0%); at density 20: 0.649, 0.669, 0.744, 0.914, 2.023 (1.3%); at density 5 0.638,
+/// 0.658, 0.781, 0.706, 2.214. The squares at density 20 are 0.618, 0.643, 0.697, 0.807, 2.233.
+#[test]
+fn conforming_punch_is_sadowskys_and_converges() {
+    let runs = layer_runs_on(true);
+    let k = force_penetration_converges(runs, 0.01, true);
+    let squares: Vec<Real> = layer_runs()
+        .iter()
+        .map(|r| r.force / r.penetration)
+        .collect();
+    eprintln!("secant stiffness, conforming {k:?} against squares {squares:?} N/m²");
+    let b = 0.5 * Scene::paper(1.0).indenter.width;
+    let (bands, analytic) = sadowsky_bands();
+    let mut worst = Vec::new();
+    for r in runs {
+        let profile = band_profile(r, b, &bands);
+        let error = profile
+            .iter()
+            .zip(&analytic)
+            .map(|(p, a)| (p / a - 1.0).abs())
+            .fold(0.0, Real::max);
+        eprintln!(
+            "density {:>2}: {} points, band pressure / mean {profile:.3?} (analytic {analytic:.3?}), largest error {:.1}%",
+            r.density,
+            r.points.len(),
+            100.0 * error
+        );
+        if r.density >= 10.0 {
+            assert!(
+                error < 0.05,
+                "density {}: band ratios {profile:?} against {analytic:?}",
+                r.density
+            );
+            worst.push(error);
+        }
+    }
+    assert!(worst[1] < worst[0], "band error does not fall: {worst:?}");
 }
