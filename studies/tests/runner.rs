@@ -111,6 +111,41 @@ fn results_table_is_identical_with_one_and_two_jobs() {
     assert_eq!(one.lines().count(), 5, "{one}");
 }
 
+/// Two cases on the conforming continuum that fracture (the paper's point checks on mixed cells
+/// at base strength, s = 1, density 3, 30 ms: bonds break and elements split at the punch corner,
+/// so nodes are duplicated and triangles cut): the results table is identical with one and two
+/// jobs, and something broke.
+#[test]
+fn conforming_fracture_is_identical_with_one_and_two_jobs() {
+    let study = small(
+        r#"
+        preset = "paper-b1.0"
+        [scene]
+        mesh = { cells = "mixed", continuum = "conforming", density = 3 }
+        strength.curve = { kind = "constant" }
+        run = { end_time = 0.03, output_interval = 0.005 }
+        [axes]
+        indenter.width = [1.0, 0.6]
+        "#,
+    );
+    let cases = study.expand().unwrap();
+    let table = |jobs: usize| {
+        let out = tempdir(&format!("conforming-jobs{jobs}"));
+        let run = run_study(&study, &cases, &out, &options(jobs)).unwrap();
+        let df = studies::results::table(&study, &run.results).unwrap();
+        studies::results::without_timings(&df)
+    };
+    let (one, two) = (table(1), table(2));
+    assert!(one.equals_missing(&two), "{one}\n{two}");
+    let broken = studies::results::f64s(&one, "bonds_broken").unwrap();
+    let splits = studies::results::f64s(&one, "splits").unwrap();
+    eprintln!("bonds broken {broken:?}, splits {splits:?}");
+    assert!(
+        broken.iter().chain(&splits).any(|&b| b > 0.0),
+        "nothing broke: {one}"
+    );
+}
+
 /// Two small cases, the second with a time step 1.5 times the critical one (it diverges);
 /// `run_extra` is appended inside the `run` table.
 fn diverging(run_extra: &str) -> String {
