@@ -109,7 +109,13 @@ fn quoted(study: &str) -> &'static [f64] {
     match study {
         // The fracture issue's 10% target on each peak, and the 5% bound on the kinetic energy
         // that quasi-static explicit runs are held to.
-        "calibration" => &[10.0, 5.0],
+        "calibration" => &[
+            10.0, 5.0,
+            // The bonded continuum's committed calibration and size-effect before the preset
+            // moved (43.7 and 75.9 MPa at 7.4 /m, B = 0.2 m jumping from 86.9 to 120.9 MPa), and
+            // the conforming continuum at 7.4 /m (`size-effect --set strength.curve.rate=7.4`).
+            43.7, 75.9, 7.4, 86.9, 120.9, 43.6, 76.1,
+        ],
         // The fracture issue's 10% target.
         "calibration-fraction" => &[10.0],
         // The lock factors asserted in solver/tests/bearing.rs.
@@ -117,12 +123,24 @@ fn quoted(study: &str) -> &'static [f64] {
         // The fracture issue's targets (each peak within 10%, the size exponent within 0.05) and
         // the rates of `calibration` either side of the preset's (7.25 below B = 0.2 m's jump,
         // 7.5 above it).
-        "size-effect" => &[10.0, 0.05, 7.25, 7.5],
+        "size-effect" => &[
+            10.0, 0.05, 7.25, 7.5,
+            // `calibration`'s two branches of B = 0.2 m (15% below and above the paper) and its
+            // 7.5 /m row with its exponent, which this study does not run.
+            15.0, 44.5, 77.6, 93.8, 0.42,
+            // The bonded continuum's committed size-effect before the preset moved: the peaks
+            // and exponent at 7.4 /m, the B = 0.2 m case's wall, the steps; the conforming
+            // continuum's peaks at 7.4 /m (`--set strength.curve.rate=7.4`).
+            43.7, 75.9, 120.9, 7.4, 0.60, 5137.0, 7.0e-7, 4.2e-7, 1.4e-7, 43.6, 76.1,
+        ],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
         // in solver/tests/bearing.rs.
         "limit-load" => &[1.0, 5.0],
+        // The first split's time at each density, from the cases' `history.csv` (no results
+        // column holds it), and the bonded continuum's point-check peaks before the preset moved.
+        "mesh-peak" => &[0.295, 0.297, 0.294, 26.2, 16.6, 13.5],
         _ => &[],
     }
 }
