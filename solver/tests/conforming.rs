@@ -8,44 +8,16 @@
 
 use solver::element::FIX_Y;
 use solver::math::{Mat2, Real, Vec2, mat2, vec2};
-use solver::mesh::{self, BoundaryEdge};
+use solver::mesh;
 use solver::{
-    BondParams, Damping, Elastic, Halt, IntegratorParams, Scene, Simulation, Status, Support,
-    System,
+    BondParams, Damping, Halt, IntegratorParams, Scene, Simulation, Status, Support, System,
 };
 
-const ICE: Elastic = Elastic {
-    young: 3.5e9,
-    poisson: 0.35,
-    density: 917.0,
-};
-
-fn on_x(x: Real) -> impl Fn(&BoundaryEdge) -> bool {
-    move |e| (e.p0.x - x).abs() < 1e-12 && (e.p1.x - x).abs() < 1e-12
-}
-fn on_y(y: Real) -> impl Fn(&BoundaryEdge) -> bool {
-    move |e| (e.p0.y - y).abs() < 1e-12 && (e.p1.y - y).abs() < 1e-12
-}
+mod common;
+use common::{ICE, on_x, on_y, relative, relax, worst_energy_drift};
 
 fn conforming(mesh: &solver::Mesh, integ: IntegratorParams) -> System {
     System::conforming(mesh, ICE, BondParams::default(), integ).unwrap()
-}
-
-fn relative(a: Real, b: Real) -> Real {
-    (a - b).abs() / b.abs()
-}
-
-/// Steps until the kinetic energy is below `tol` times the stored energy (checked every 100 steps),
-/// or `max_steps`. Returns the steps taken.
-fn relax(sys: &mut System, tol: Real, max_steps: u64) -> u64 {
-    while sys.steps() < max_steps {
-        sys.run(100).unwrap();
-        let e = sys.energies();
-        if e.kinetic < tol * (e.elastic_elements + e.elastic_bonds) {
-            break;
-        }
-    }
-    sys.steps()
 }
 
 /// Imposes `x = X + u(X)` on every node and places the elements.
@@ -176,14 +148,7 @@ fn undamped_conforming_vibration_conserves_energy() {
         energy_interval: 1,
         ..IntegratorParams::default()
     });
-    let mut worst: Real = 0.0;
-    let mut e0 = None;
-    for _ in 0..20_000 {
-        sys.step().unwrap();
-        let e = sys.energies().mechanical();
-        let e0 = *e0.get_or_insert(e);
-        worst = worst.max(relative(e, e0));
-    }
+    let worst = worst_energy_drift(&mut sys, 20_000);
     let (_, balance) = sys.energy_error();
     eprintln!("conforming vibration: worst drift {worst:.2e}, balance error {balance:.2e}");
     assert!(worst < 0.005, "drift {worst}");
@@ -280,6 +245,29 @@ fn conforming_time_step_estimate_is_tight() {
     assert_eq!(halt.status(), Status::Diverged, "{halt:?}");
 }
 
+/// The stable step of the paper's scene of width `width` (m) on the calibrated preset's cells
+/// (mixed, jitter 0.2) at `density` on `continuum`, at the default safety factor with contact
+/// on: `(c_p Δt / h_min, Δt, h_min, elements)`, `h_min` the smallest element altitude.
+fn paper_step(
+    width: Real,
+    density: Real,
+    continuum: solver::Continuum,
+) -> (Real, Real, Real, usize) {
+    let mut scene = Scene::paper(width);
+    scene.mesh.cells = solver::Cells::Mixed;
+    scene.mesh.jitter = 0.2;
+    scene.mesh.density = density;
+    scene.mesh.continuum = continuum;
+    let mut sim = Simulation::new(&scene).unwrap();
+    let sys = sim.system_mut();
+    let dt = sys.time_step();
+    let el = sys.elements();
+    let h_min = (0..el.len())
+        .map(|i| 2.0 * el.step_measure(i))
+        .fold(Real::INFINITY, Real::min);
+    (ICE.p_wave_speed() * dt / h_min, dt, h_min, el.len())
+}
+
 /// The stable step on the paper's scene (B = 1 m, mixed cells, jitter 0.2, the 60 m layer) at the
 /// default safety factor 0.8: with the conforming continuum at least 0.3 h_min/c_p, `h_min` the
 /// smallest triangle altitude (the target), at densities 3 and 5, and more than five
@@ -287,26 +275,14 @@ fn conforming_time_step_estimate_is_tight() {
 /// 0.14 h/c_p of a bonded body against about 0.5 h/c_p for a triangle alone).
 #[test]
 fn conforming_step_on_the_paper_scene() {
-    let c_p = ICE.p_wave_speed();
     for density in [3.0, 5.0] {
         let mut ratio = [0.0; 2];
         for (k, continuum) in [solver::Continuum::Conforming, solver::Continuum::Bonded]
             .into_iter()
             .enumerate()
         {
-            let mut scene = Scene::paper(1.0);
-            scene.mesh.cells = solver::Cells::Mixed;
-            scene.mesh.jitter = 0.2;
-            scene.mesh.density = density;
-            scene.mesh.continuum = continuum;
-            let mut sim = Simulation::new(&scene).unwrap();
-            let sys = sim.system_mut();
-            let dt = sys.time_step();
-            let el = sys.elements();
-            let h_min = (0..el.len())
-                .map(|i| 2.0 * el.step_measure(i))
-                .fold(Real::INFINITY, Real::min);
-            ratio[k] = c_p * dt / h_min;
+            let (r, dt, h_min, _) = paper_step(1.0, density, continuum);
+            ratio[k] = r;
             eprintln!(
                 "density {density}: {continuum:?}: dt = {dt:.3e} s, h_min = {h_min:.4} m, c_p dt / h_min = {:.3}",
                 ratio[k]
@@ -336,26 +312,13 @@ fn conforming_step_on_the_paper_scene() {
 /// continuum's calibrated cases ran at 0.017 h/c_p of the punch's cell.
 #[test]
 fn conforming_step_for_every_width_and_density() {
-    let c_p = ICE.p_wave_speed();
     let mut worst = Real::INFINITY;
     for width in [1.0, 0.6, 0.2] {
         for density in [5.0, 10.0, 20.0] {
-            let mut scene = Scene::paper(width);
-            scene.mesh.cells = solver::Cells::Mixed;
-            scene.mesh.jitter = 0.2;
-            scene.mesh.density = density;
-            scene.mesh.continuum = solver::Continuum::Conforming;
-            let mut sim = Simulation::new(&scene).unwrap();
-            let sys = sim.system_mut();
-            let dt = sys.time_step();
-            let el = sys.elements();
-            let h_min = (0..el.len())
-                .map(|i| 2.0 * el.step_measure(i))
-                .fold(Real::INFINITY, Real::min);
-            let ratio = c_p * dt / h_min;
+            let (ratio, dt, h_min, elements) =
+                paper_step(width, density, solver::Continuum::Conforming);
             eprintln!(
-                "B = {width} m, density {density}: {} elements, dt = {dt:.3e} s, h_min = {h_min:.4} m, c_p dt / h_min = {ratio:.3}",
-                el.len()
+                "B = {width} m, density {density}: {elements} elements, dt = {dt:.3e} s, h_min = {h_min:.4} m, c_p dt / h_min = {ratio:.3}"
             );
             assert!(ratio >= 0.3, "B = {width}, density {density}: {ratio}");
             worst = worst.min(ratio);

@@ -6,41 +6,14 @@
 
 use solver::element::{FIX_X, FIX_Y};
 use solver::math::{Mat2, Real, Vec2, mat2, rotation, vec2};
-use solver::mesh::{self, BoundaryEdge};
-use solver::{BondParams, Damping, Elastic, Halt, IntegratorParams, Status, Support, System};
+use solver::mesh;
+use solver::{BondParams, Damping, Halt, IntegratorParams, Status, Support, System};
 
-const ICE: Elastic = Elastic {
-    young: 3.5e9,
-    poisson: 0.35,
-    density: 917.0,
-};
-
-fn on_x(x: Real) -> impl Fn(&BoundaryEdge) -> bool {
-    move |e| (e.p0.x - x).abs() < 1e-12 && (e.p1.x - x).abs() < 1e-12
-}
-fn on_y(y: Real) -> impl Fn(&BoundaryEdge) -> bool {
-    move |e| (e.p0.y - y).abs() < 1e-12 && (e.p1.y - y).abs() < 1e-12
-}
+mod common;
+use common::{ICE, on_x, on_y, relative, relax, worst_energy_drift};
 
 fn system(mesh: &solver::Mesh, bond: BondParams, integ: IntegratorParams) -> System {
     System::new(mesh, ICE, bond, integ)
-}
-
-fn relative(a: Real, b: Real) -> Real {
-    (a - b).abs() / b.abs()
-}
-
-/// Steps until the kinetic energy is below `tol` times the stored energy (checked every 100 steps),
-/// or `max_steps`. Returns the steps taken.
-fn relax(sys: &mut System, tol: Real, max_steps: u64) -> u64 {
-    while sys.steps() < max_steps {
-        sys.run(100).unwrap();
-        let e = sys.energies();
-        if e.kinetic < tol * (e.elastic_elements + e.elastic_bonds) {
-            break;
-        }
-    }
-    sys.steps()
 }
 
 /// Consistency: an affine field `x = a + B X` imposed on the irregular bonded mesh (squares,
@@ -327,19 +300,6 @@ fn vibrating_block(integ: IntegratorParams) -> System {
             .set_affine(i, &Vec2::zeros(), &stretch, &Vec2::zeros(), &Mat2::zeros());
     }
     sys
-}
-
-/// Largest relative change of KE + PE from its value after the first step, over `steps` steps.
-fn worst_energy_drift(sys: &mut System, steps: u64) -> Real {
-    let mut worst: Real = 0.0;
-    let mut e0 = None;
-    for _ in 0..steps {
-        sys.step().unwrap();
-        let e = sys.energies().mechanical();
-        let e0 = *e0.get_or_insert(e);
-        worst = worst.max(relative(e, e0));
-    }
-    worst
 }
 
 /// Energy conservation: the undamped vibrating block keeps KE + PE within 0.5% of its initial value
