@@ -1,12 +1,13 @@
-//! Bit-identity check for refactors: runs nine short scenes that together exercise every stage of
+//! Bit-identity check for refactors: runs twelve short scenes that together exercise every stage of
 //! the step (elastic, viscoplastic, rate-independent, fracture with splits, the fragment size
 //! measure, eq. 1 mesh lines, the three dampings, mass scaling, power-law flow, an unstable step,
-//! a stiff contact penalty) and prints, per scene, its status, steps, peak and a hash of the whole
+//! a stiff contact penalty, and the conforming continuum with point checks, averaged checks and plastic flow) and prints, per scene, its status, steps, peak and a hash of the whole
 //! outcome (timings zeroed) and of its frames.
 //!
 //! A change that must not move results prints the same hashes before and after: run it in a
 //! worktree of the old commit and in the new one, and diff the output (the wall times in
-//! parentheses differ). `cargo run --release -p indent-solver --example golden [INDEX]`.
+//! parentheses differ). `cargo run --release -p indent-solver --example golden [INDEX]`, with
+//! `RAYON_NUM_THREADS` the threads of each run.
 #![allow(clippy::unwrap_used, missing_docs)]
 use solver::fracture::MeshLine;
 use solver::material::{Flow, Mode};
@@ -96,6 +97,50 @@ fn main() {
         cap: 4.0,
     };
     scenes.push(("local-rate4", s));
+    // The conforming continuum: point checks at base strength (bonds break, nodes are
+    // duplicated, triangles split), the calibrated model's averaged checks, and a
+    // rate-independent plastic punch with local damping.
+    let conforming = |width: f64| {
+        let mut s = Scene::paper(width);
+        s.mesh.continuum = solver::scene::Continuum::Conforming;
+        s.mesh.cells = solver::scene::Cells::Mixed;
+        s.mesh.jitter = 0.2;
+        s.numerics.strain = solver::integrator::StrainMeasure::Log;
+        s
+    };
+    let mut s = conforming(1.0);
+    s.mesh.density = 3.0;
+    s.strength.curve = solver::strength::SizeStrength::Constant;
+    s.run.end_time = 0.03;
+    s.run.output_interval = 0.005;
+    s.run.frames = vec![0.03];
+    scenes.push(("conforming-point", s));
+    let mut s = conforming(0.2);
+    s.mesh.density = 5.0;
+    s.failure.averaging_length = 0.1;
+    s.strength.measure = SizeMeasure::Contact;
+    s.strength.contact_fraction = 0.16;
+    s.failure.stop_at_minimum = true;
+    s.strength.curve = solver::strength::SizeStrength::Exponential {
+        l0: 0.32,
+        rate: 7.6,
+        cap: 1000.0,
+    };
+    s.run.end_time = 0.03;
+    scenes.push(("conforming-averaged", s));
+    let mut s = conforming(1.0);
+    s.model.failure = false;
+    s.plastic.mode = Mode::RateIndependent;
+    s.plastic.softening = false;
+    s.layer.thickness = 10.0;
+    s.layer.half_width = 10.0;
+    s.mesh.density = 4.0;
+    s.numerics.damping = Damping::Local { alpha: 0.8 };
+    s.indenter.velocity = 1.0;
+    s.run.collapse_fraction = 0.0;
+    s.run.end_time = 0.05;
+    s.run.output_interval = 0.005;
+    scenes.push(("conforming-bearing", s));
     for (k, (name, s)) in scenes.iter().enumerate() {
         if only.is_some_and(|o| o != k) {
             continue;
@@ -103,7 +148,10 @@ fn main() {
         let t = std::time::Instant::now();
         let mut sim = Simulation::new(s).unwrap();
         let mut fr = Frames(Vec::new());
-        let mut out = sim.run(&mut fr);
+        // In a pool of RAYON_NUM_THREADS threads (default: one per core): the hashes must not
+        // depend on it.
+        let pool = rayon::ThreadPoolBuilder::new().build().unwrap();
+        let mut out = pool.install(|| sim.run(&mut fr));
         let c = &mut out.counters;
         c.wall_seconds = 0.0;
         c.bonds_seconds = 0.0;

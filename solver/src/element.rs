@@ -16,6 +16,7 @@
 use crate::geometry;
 use crate::math::{Mat2, Real, Vec2};
 use crate::mesh::Mesh;
+pub(crate) use crate::parallel::RUN;
 
 /// Typed index of an element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -347,6 +348,116 @@ impl Elements {
     pub fn angular_momentum(&self, i: usize) -> Real {
         let s = self.f[i] * self.inertia[i] * self.fdot[i].transpose();
         self.mass[i] * crate::math::cross(&self.c[i], &self.v[i]) + (s.m12 - s.m21)
+    }
+}
+
+/// The element arrays of the run of consecutive elements `start..start + len` that one pass of the
+/// element stage reads and writes ([`Elements::runs`]): shared where it only reads, exclusive
+/// where it writes, so that runs go to different threads with nothing mutable in common.
+pub(crate) struct ElementRun<'a> {
+    /// Index of the run's first element.
+    pub start: usize,
+    pub area: &'a [Real],
+    pub size_factor: &'a [Real],
+    pub mass: &'a [Real],
+    pub inv_mass: &'a [Real],
+    pub inertia: &'a [Mat2],
+    pub inertia_inv: &'a [Mat2],
+    pub fixity: &'a [Fixity],
+    pub cell: &'a [u32],
+    pub force: &'a [Vec2],
+    pub c: &'a mut [Vec2],
+    pub v: &'a mut [Vec2],
+    pub f: &'a mut [Mat2],
+    pub fdot: &'a mut [Mat2],
+    pub rotation: &'a mut [Vec2],
+    pub strain: &'a mut [Mat2],
+    pub stress: &'a mut [Mat2],
+    pub plastic: &'a mut [crate::material::PlasticState],
+    pub gforce: &'a mut [Mat2],
+}
+
+/// `s` cut at `bounds` (ascending, from 0 to `s.len()`) into `bounds.len() − 1` pieces.
+pub(crate) fn cut<'a, T>(mut s: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (head, tail) = std::mem::take(&mut s).split_at_mut(w[1] - w[0]);
+        out.push(head);
+        s = tail;
+    }
+    out
+}
+
+impl Elements {
+    /// Boundaries `0 = b₀ < b₁ < … = len` of runs of about `target` consecutive elements that
+    /// never cut a mixing cell (each run holds whole cells). They depend on the elements only,
+    /// never on the number of threads, so work split along them sums the same way on any.
+    pub(crate) fn run_bounds(&self, target: usize, bounds: &mut Vec<usize>) {
+        bounds.clear();
+        bounds.push(0);
+        let n = self.len();
+        let mut b = 0;
+        while b < n {
+            b = (b + target.max(1)).min(n);
+            while b < n && self.cell[b] == self.cell[b - 1] {
+                b += 1;
+            }
+            bounds.push(b);
+        }
+    }
+
+    /// The element arrays cut into the runs `bounds` ([`Elements::run_bounds`]).
+    pub(crate) fn runs(&mut self, bounds: &[usize]) -> Vec<ElementRun<'_>> {
+        let shared = |i: usize| bounds[i]..bounds[i + 1];
+        let mut c = cut(&mut self.c, bounds).into_iter();
+        let mut v = cut(&mut self.v, bounds).into_iter();
+        let mut f = cut(&mut self.f, bounds).into_iter();
+        let mut fdot = cut(&mut self.fdot, bounds).into_iter();
+        let mut rotation = cut(&mut self.rotation, bounds).into_iter();
+        let mut strain = cut(&mut self.strain, bounds).into_iter();
+        let mut stress = cut(&mut self.stress, bounds).into_iter();
+        let mut plastic = cut(&mut self.plastic, bounds).into_iter();
+        let mut gforce = cut(&mut self.gforce, bounds).into_iter();
+        let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+        for i in 0..bounds.len().saturating_sub(1) {
+            let r = shared(i);
+            let (Some(c), Some(v), Some(f), Some(fdot)) =
+                (c.next(), v.next(), f.next(), fdot.next())
+            else {
+                break;
+            };
+            let (Some(rotation), Some(strain), Some(stress), Some(plastic), Some(gforce)) = (
+                rotation.next(),
+                strain.next(),
+                stress.next(),
+                plastic.next(),
+                gforce.next(),
+            ) else {
+                break;
+            };
+            out.push(ElementRun {
+                start: r.start,
+                area: &self.area[r.clone()],
+                size_factor: &self.size_factor[r.clone()],
+                mass: &self.mass[r.clone()],
+                inv_mass: &self.inv_mass[r.clone()],
+                inertia: &self.inertia[r.clone()],
+                inertia_inv: &self.inertia_inv[r.clone()],
+                fixity: &self.fixity[r.clone()],
+                cell: &self.cell[r.clone()],
+                force: &self.force[r],
+                c,
+                v,
+                f,
+                fdot,
+                rotation,
+                strain,
+                stress,
+                plastic,
+                gforce,
+            });
+        }
+        out
     }
 }
 

@@ -12,7 +12,7 @@
 //! element under the forces the assembly left in its accumulators, with damping and fixity, and
 //! sums the kinetic energy and damping powers the ledger books.
 
-use crate::element::{Elements, mask_fixed};
+use crate::element::{ElementRun, mask_fixed};
 use crate::math::{Mat2, Real, Vec2, ddot};
 use serde::{Deserialize, Serialize};
 
@@ -196,9 +196,12 @@ pub struct Leapfrog {
 }
 
 impl Leapfrog {
-    /// Kicks and drifts element `i`, adding its kinetic energy and damping powers to `out`.
+    /// Kicks and drifts element `i` of the run `el`, and returns its terms of the kinetic
+    /// energy and the damping powers (zero where the step does not ask for them). The stage adds
+    /// them up in element order, so the sums are the same on any number of threads.
     #[inline(always)]
-    pub fn element(&self, el: &mut Elements, i: usize, out: &mut KickPowers) {
+    pub(crate) fn element(&self, el: &mut ElementRun<'_>, i: usize) -> KickPowers {
+        let mut out = KickPowers::default();
         let dt = self.dt;
         let (fc, g) = (el.force[i], el.gforce[i]);
         let (v0, fd0) = (el.v[i], el.fdot[i]);
@@ -229,16 +232,17 @@ impl Leapfrog {
             // The damping force is whatever the kick did beyond the undamped forces.
             let dc = (v1 - v0) * (m / dt) - fc;
             let dg = (fd1 - fd0) * j / dt - g;
-            out.damp_before += v0.dot(&dc) + ddot(&fd0, &dg);
-            out.damp_after += v1.dot(&dc) + ddot(&fd1, &dg);
+            out.damp_before = v0.dot(&dc) + ddot(&fd0, &dg);
+            out.damp_after = v1.dot(&dc) + ddot(&fd1, &dg);
         }
         if self.kinetic {
-            out.kinetic += 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
+            out.kinetic = 0.5 * m * v0.dot(&v1) + 0.5 * ddot(&fd0, &(fd1 * j));
         }
         el.v[i] = v1;
         el.fdot[i] = fd1;
         el.c[i] += v1 * dt;
         el.f[i] += fd1 * dt;
+        out
     }
 }
 

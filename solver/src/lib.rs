@@ -14,7 +14,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`math`], [`validate`] | the scalar, vector and tensor aliases; the parameter error and its check |
+//! | [`math`], [`validate`], `parallel` | the scalar, vector and tensor aliases; the parameter error and its check; how a pass uses threads |
 //! | [`geometry`], [`mesh`] | convex polygons, clipping; meshes (quadtree layer, test meshes) |
 //! | [`element`] | the elements' state as a struct of arrays, their kinematics |
 //! | [`nodes`] | the nodes of the conforming continuum: gather, scatter, lumped leapfrog, cracks |
@@ -41,6 +41,7 @@ pub mod math;
 pub mod mesh;
 pub mod nodes;
 pub mod observer;
+mod parallel;
 pub mod scene;
 pub mod simulation;
 pub mod status;

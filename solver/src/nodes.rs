@@ -26,10 +26,12 @@
 //! kinetic energy exactly.
 
 use crate::bond::{BondState, Bonds};
-use crate::element::{Elements, FIX_X, FIX_Y, FREE, Fixity};
+use crate::element::{Elements, FIX_X, FIX_Y, FREE, Fixity, RUN};
 use crate::integrator::{Damping, KickPowers, local_damp};
 use crate::math::{Mat2, Real, Vec2, outer};
 use crate::mesh::Mesh;
+use crate::parallel::min_len;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// A mesh element that is not a triangle: the conforming continuum needs triangles.
@@ -65,6 +67,15 @@ pub struct Nodes {
     pub incident: Vec<Vec<u32>>,
     /// The bond joining each bonded pair of elements, keyed `(lower, higher)` element index.
     pair_bond: HashMap<(u32, u32), u32>,
+    /// Each node's terms of the last leapfrog's kinetic energy and damping powers.
+    terms: Vec<KickPowers>,
+    /// `slot_start[n]..slot_start[n + 1]` indexes node n's corners in `slots`: `3 e + a` for
+    /// node a of element e, elements ascending ([`Nodes::incident`] flattened for the scatter).
+    slot_start: Vec<u32>,
+    /// See `slot_start`.
+    slots: Vec<u32>,
+    /// The incidence changed since `slots` was built.
+    slots_stale: bool,
 }
 
 /// Reference shape-function gradients of the triangle `p` (counter-clockwise): `∇N_1`, `∇N_2` are
@@ -153,6 +164,26 @@ impl Nodes {
                 self.mass[n as usize] += elements.mass[e] / 3.0;
             }
         }
+        self.slots_stale = true;
+    }
+
+    /// Flattens [`Nodes::incident`] into the scatter's corner lists.
+    fn rebuild_slots(&mut self) {
+        self.slot_start.clear();
+        self.slots.clear();
+        self.slot_start.push(0);
+        for (n, around) in self.incident.iter().enumerate() {
+            for &e in around {
+                if let Some(a) = self.of_element[e as usize]
+                    .iter()
+                    .position(|&m| m as usize == n)
+                {
+                    self.slots.push(3 * e + a as u32);
+                }
+            }
+            self.slot_start.push(self.slots.len() as u32);
+        }
+        self.slots_stale = false;
     }
 
     /// Recomputes the pair → bond map (after bonds were added or moved).
@@ -165,67 +196,122 @@ impl Nodes {
     }
 
     /// Places every element from its nodes: `c = Σ x_a / 3`, `F = Σ x_a ⊗ ∇N_a`, and the rates
-    /// from the velocities.
+    /// from the velocities (elements in parallel runs: each writes only its own).
     pub fn gather(&self, el: &mut Elements) {
-        for (e, (ids, g)) in self.of_element.iter().zip(&self.grad).enumerate() {
-            let [a, b, c] = ids.map(|n| n as usize);
-            let (xa, xb, xc) = (self.x[a], self.x[b], self.x[c]);
-            let (va, vb, vc) = (self.v[a], self.v[b], self.v[c]);
-            el.c[e] = (xa + xb + xc) / 3.0;
-            el.f[e] = outer(&xa, &g[0]) + outer(&xb, &g[1]) + outer(&xc, &g[2]);
-            el.v[e] = (va + vb + vc) / 3.0;
-            el.fdot[e] = outer(&va, &g[0]) + outer(&vb, &g[1]) + outer(&vc, &g[2]);
-        }
+        let n = self.of_element.len();
+        let (x, v) = (&self.x, &self.v);
+        el.c[..n]
+            .par_chunks_mut(RUN)
+            .zip(el.f[..n].par_chunks_mut(RUN))
+            .zip(el.v[..n].par_chunks_mut(RUN))
+            .zip(el.fdot[..n].par_chunks_mut(RUN))
+            .zip(
+                self.of_element
+                    .par_chunks(RUN)
+                    .zip(self.grad.par_chunks(RUN)),
+            )
+            .with_min_len(min_len())
+            .for_each(|((((c, f), ve), fdot), (ids, grad))| {
+                for k in 0..ids.len() {
+                    let [a, b, d] = ids[k].map(|n| n as usize);
+                    let g = &grad[k];
+                    let (xa, xb, xc) = (x[a], x[b], x[d]);
+                    let (va, vb, vc) = (v[a], v[b], v[d]);
+                    c[k] = (xa + xb + xc) / 3.0;
+                    f[k] = outer(&xa, &g[0]) + outer(&xb, &g[1]) + outer(&xc, &g[2]);
+                    ve[k] = (va + vb + vc) / 3.0;
+                    fdot[k] = outer(&va, &g[0]) + outer(&vb, &g[1]) + outer(&vc, &g[2]);
+                }
+            });
     }
 
-    /// Maps the elements' generalised forces onto the nodes, `f_a = f_c / 3 + G ∇N_a`, summed
-    /// over the elements in index order (so the sums are the same on any thread count).
+    /// Maps the elements' generalised forces onto the nodes, `f_a = f_c / 3 + G ∇N_a`. Each node
+    /// sums its elements' terms in ascending element order ([`Nodes::incident`]), so the sums are
+    /// the same on any thread count (and the nodes are independent: they run in parallel).
     pub fn scatter(&mut self, el: &Elements) {
-        self.force.fill(Vec2::zeros());
-        for (e, (ids, g)) in self.of_element.iter().zip(&self.grad).enumerate() {
-            let (fc, gf) = (el.force[e] / 3.0, el.gforce[e]);
-            for k in 0..3 {
-                self.force[ids[k] as usize] += fc + gf * g[k];
-            }
+        if self.slots_stale || self.slot_start.len() != self.len() + 1 {
+            self.rebuild_slots();
         }
+        let (grad, start, slots) = (&self.grad, &self.slot_start, &self.slots);
+        self.force
+            .par_chunks_mut(RUN)
+            .enumerate()
+            .with_min_len(min_len())
+            .for_each(|(chunk, force)| {
+                for (k, f) in force.iter_mut().enumerate() {
+                    let n = chunk * RUN + k;
+                    let mut sum = Vec2::zeros();
+                    for &s in &slots[start[n] as usize..start[n + 1] as usize] {
+                        let (e, a) = ((s / 3) as usize, (s % 3) as usize);
+                        sum += el.force[e] / 3.0 + el.gforce[e] * grad[e][a];
+                    }
+                    *f = sum;
+                }
+            });
     }
 
     /// One leapfrog step of every node under [`Nodes::force`]: kick
     /// `v_{n+½} = v_{n−½} + Δt f/m` (with the damping law), zero the held components, drift
     /// `x_{n+1} = x_n + Δt v_{n+½}`. Returns the product-form kinetic energy `½ m v_{n−½}·v_{n+½}`
     /// (when `kinetic`) and the damping powers, as [`crate::integrator::Leapfrog`] does for
-    /// elements. Local damping acts on each nodal force component (as FLAC's does).
+    /// elements. Local damping acts on each nodal force component (as FLAC's does). The nodes
+    /// run in parallel; their terms are summed afterwards in node order, so the sums are the same
+    /// on any thread count.
     pub fn leapfrog(&mut self, dt: Real, damping: Damping, kinetic: bool) -> KickPowers {
+        let nodes = self.len();
+        self.terms.resize(nodes, KickPowers::default());
+        let (mass, fixity, force) = (&self.mass, &self.fixity, &self.force);
+        self.v
+            .par_chunks_mut(RUN)
+            .zip(self.x.par_chunks_mut(RUN))
+            .zip(self.terms.par_chunks_mut(RUN))
+            .enumerate()
+            .with_min_len(min_len())
+            .for_each(|(chunk, ((v, x), terms))| {
+                for k in 0..v.len() {
+                    let n = chunk * RUN + k;
+                    let mut out = KickPowers::default();
+                    let m = mass[n];
+                    if m > 0.0 {
+                        let (f, v0) = (force[n], v[k]);
+                        let inv = dt / m;
+                        let mut v1 = match damping {
+                            Damping::None => v0 + f * inv,
+                            Damping::MassProportional { alpha } => {
+                                let (a, b) =
+                                    (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
+                                (v0 * a + f * inv) * b
+                            }
+                            Damping::Local { alpha } => {
+                                let fd = Vec2::new(
+                                    local_damp(f.x, v0.x, alpha),
+                                    local_damp(f.y, v0.y, alpha),
+                                );
+                                v0 + fd * inv
+                            }
+                        };
+                        mask(fixity[n], &mut v1);
+                        if !matches!(damping, Damping::None) {
+                            let d = (v1 - v0) * (m / dt) - f;
+                            out.damp_before = v0.dot(&d);
+                            out.damp_after = v1.dot(&d);
+                        }
+                        if kinetic {
+                            out.kinetic = 0.5 * m * v0.dot(&v1);
+                        }
+                        v[k] = v1;
+                        x[k] += v1 * dt;
+                    }
+                    terms[k] = out;
+                }
+            });
         let mut out = KickPowers::default();
-        for n in 0..self.len() {
-            let m = self.mass[n];
-            if m <= 0.0 {
-                continue;
-            }
-            let (f, v0) = (self.force[n], self.v[n]);
-            let inv = dt / m;
-            let mut v1 = match damping {
-                Damping::None => v0 + f * inv,
-                Damping::MassProportional { alpha } => {
-                    let (a, b) = (1.0 - 0.5 * alpha * dt, 1.0 / (1.0 + 0.5 * alpha * dt));
-                    (v0 * a + f * inv) * b
-                }
-                Damping::Local { alpha } => {
-                    let fd = Vec2::new(local_damp(f.x, v0.x, alpha), local_damp(f.y, v0.y, alpha));
-                    v0 + fd * inv
-                }
-            };
-            mask(self.fixity[n], &mut v1);
-            if !matches!(damping, Damping::None) {
-                let d = (v1 - v0) * (m / dt) - f;
-                out.damp_before += v0.dot(&d);
-                out.damp_after += v1.dot(&d);
-            }
-            if kinetic {
-                out.kinetic += 0.5 * m * v0.dot(&v1);
-            }
-            self.v[n] = v1;
-            self.x[n] += v1 * dt;
+        if !matches!(damping, Damping::None) {
+            out.damp_before = self.terms.iter().fold(0.0, |s, t| s + t.damp_before);
+            out.damp_after = self.terms.iter().fold(0.0, |s, t| s + t.damp_after);
+        }
+        if kinetic {
+            out.kinetic = self.terms.iter().fold(0.0, |s, t| s + t.kinetic);
         }
         out
     }
@@ -354,6 +440,7 @@ impl Nodes {
         if copies == 0 {
             return 0;
         }
+        self.slots_stale = true;
         // Incidence and masses of n and its copies.
         let mut touched: Vec<u32> = copy_of_root.values().copied().collect();
         touched.push(n);

@@ -249,7 +249,13 @@ impl Simulation {
 
     /// Runs to a stop rule, reporting to `observer`. Never panics on a bad numerical state: a
     /// diverged or degenerate run ends with its status.
+    ///
+    /// Called on a worker of a rayon pool of more than one thread (`rayon::ThreadPool::install`),
+    /// the run uses every thread of that pool, which then wait for its work busily (see
+    /// `parallel::Team`: give it a pool with a core per thread); called anywhere else, it runs
+    /// on the calling thread alone. The results are the same, bit for bit, either way.
     pub fn run(&mut self, observer: &mut impl Observer) -> Outcome {
+        let _team = crate::parallel::Team::gather();
         let start = Instant::now();
         let run = self.scene.run.clone();
         let elements_start = self.system.elements.len();

@@ -35,8 +35,11 @@ pub enum Progress {
 /// Options of [`run_study`].
 #[derive(Clone, Debug)]
 pub struct RunOptions {
-    /// Cases run at once (rayon threads), at least 1.
+    /// Cases run at once, at least 1.
     pub jobs: usize,
+    /// Threads of each case (each case runs in a rayon pool of its own); 0: the cores left
+    /// over, `cores / min(jobs, cases to compute)` (see [`split_cores`]).
+    pub threads: usize,
     /// Recompute cached cases too.
     pub force: bool,
     /// Take frames (at the scene's `run.frames`, or at half and the full end time if it has none).
@@ -52,6 +55,7 @@ impl Default for RunOptions {
     fn default() -> Self {
         Self {
             jobs: 1,
+            threads: 1,
             force: false,
             frames: false,
             progress: Progress::Quiet,
@@ -65,6 +69,7 @@ impl RunOptions {
     pub fn for_study(study: &StudyDef, jobs: usize, frames: bool) -> Self {
         Self {
             jobs,
+            threads: 1,
             frames,
             final_frame: frames
                 || study
@@ -138,6 +143,8 @@ pub struct StudyRun {
     pub cached: usize,
     /// Wall time of the whole run, s.
     pub wall_seconds: f64,
+    /// Cases that ran at once, and the threads of each.
+    pub split: (usize, usize),
 }
 
 impl StudyRun {
@@ -213,17 +220,21 @@ pub fn run_cases(
     // Longest first: with a shared queue this keeps the last case from running alone.
     let costs: Vec<f64> = cases.iter().map(cost).collect();
     todo.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]));
-    let display = Display::new(study, options.progress, todo.len(), cached);
+    let jobs = options.jobs.max(1).min(todo.len().max(1));
+    let threads = match options.threads {
+        0 => split_cores(cores(), jobs).1,
+        t => t,
+    };
+    let options = &RunOptions {
+        threads,
+        ..options.clone()
+    };
+    let display = Display::new(study, options.progress, todo.len(), cached, (jobs, threads));
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let jobs = options.jobs.max(1).min(todo.len().max(1));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .context("starting the worker threads")?;
-    pool.scope(|s| {
+    std::thread::scope(|s| {
         for _ in 0..jobs {
-            s.spawn(|_| {
+            s.spawn(|| {
                 loop {
                     let q = next.fetch_add(1, Ordering::SeqCst);
                     let Some(&k) = todo.get(q) else { break };
@@ -247,7 +258,27 @@ pub fn run_cases(
         computed: todo.len(),
         cached,
         wall_seconds: start.elapsed().as_secs_f64(),
+        split: (jobs, threads),
     })
+}
+
+/// How `cores` are shared between `cases` to compute: as many cases at once as there are cores
+/// (or cases), and the cores left over shared out as threads of each case, so that jobs ×
+/// threads never exceeds the cores (a case's threads wait for its work busily:
+/// `solver::Simulation::run`). `(jobs, threads)`, each at least 1.
+///
+/// Cases in parallel scale perfectly and threads in a case do not (measured on this machine:
+/// 1.5–1.7× on two threads for the paper's scenes), so cases come first; a lone case gets every
+/// core.
+pub fn split_cores(cores: usize, cases: usize) -> (usize, usize) {
+    let cores = cores.max(1);
+    let jobs = cores.min(cases.max(1));
+    (jobs, (cores / jobs).max(1))
+}
+
+/// The cores of this machine (at least 1).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
 }
 
 fn put(slot: &Mutex<Option<CaseResult>>, r: CaseResult) {
@@ -277,27 +308,36 @@ fn run_one(
     };
     let bar = display.started(spec);
     dir.clear_results();
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        crate::case::run_case_with(&scene, &dir, &case_options, |f| {
-            if let Some(b) = &bar {
-                b.set_position((f * 1000.0) as u64);
-            }
-        })
-    }));
+    // Each case in a pool of its own, so its threads are its own (`solver::Simulation::run`).
+    let run = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.max(1))
+        .build()
+        .context("starting the case's threads")
+        .and_then(|pool| {
+            pool.install(|| {
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    crate::case::run_case_with(&scene, &dir, &case_options, |f| {
+                        if let Some(b) = &bar {
+                            b.set_position((f * 1000.0) as u64);
+                        }
+                    })
+                }))
+                .map_err(|panic| {
+                    let msg = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_else(|| "unknown panic".into());
+                    anyhow::anyhow!("solver panicked: {msg}")
+                })
+            })
+        });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     match run {
         Ok(Ok(summary)) => CaseResult::ran(spec, dir, summary, false),
-        Ok(Err(e)) => CaseResult::could_not_run(spec, dir, format!("{e:#}")),
-        Err(panic) => {
-            let msg = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
-            CaseResult::could_not_run(spec, dir, format!("solver panicked: {msg}"))
-        }
+        Ok(Err(e)) | Err(e) => CaseResult::could_not_run(spec, dir, format!("{e:#}")),
     }
 }
 
@@ -310,12 +350,17 @@ struct Display {
 }
 
 impl Display {
-    fn new(study: &str, mode: Progress, todo: usize, cached: usize) -> Self {
-        let note = if cached > 0 {
+    fn new(study: &str, mode: Progress, todo: usize, cached: usize, split: (usize, usize)) -> Self {
+        let (jobs, threads) = split;
+        let mut note = if cached > 0 {
             format!(" ({cached} cached)")
         } else {
             String::new()
         };
+        if todo > 0 {
+            let s = if threads == 1 { "" } else { "s" };
+            note.push_str(&format!(", {jobs} at once, {threads} thread{s} each"));
+        }
         match mode {
             Progress::Bar => {
                 let multi = MultiProgress::new();
@@ -417,5 +462,27 @@ pub fn describe(r: &CaseResult) -> String {
             r.spec.id,
             e.as_deref().unwrap_or("unknown")
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split_cores;
+
+    /// Cases first, the cores left over as threads, never more threads in all than cores (and at
+    /// least one of each).
+    #[test]
+    fn cores_go_to_cases_first_and_the_rest_to_threads() {
+        assert_eq!(split_cores(2, 3), (2, 1));
+        assert_eq!(split_cores(2, 1), (1, 2));
+        assert_eq!(split_cores(8, 3), (3, 2));
+        assert_eq!(split_cores(1, 5), (1, 1));
+        assert_eq!(split_cores(0, 0), (1, 1));
+        for cores in 1..=16 {
+            for cases in 1..=20 {
+                let (jobs, threads) = split_cores(cores, cases);
+                assert!(jobs * threads <= cores, "{cores} cores, {cases} cases");
+            }
+        }
     }
 }

@@ -36,6 +36,7 @@ fn committed_reports_render_the_same_from_their_results() {
             computed: 0,
             cached: 0,
             wall_seconds: 0.0,
+            split: (1, 1),
         };
         let empty = polars::prelude::DataFrame::empty();
         let command = format!("cargo study {}", b.name);

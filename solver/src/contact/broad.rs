@@ -3,6 +3,8 @@
 use crate::element::Elements;
 use crate::geometry::Aabb;
 use crate::math::{Mat2, Real, Vec2};
+use crate::parallel::{RUN, min_len};
+use rayon::prelude::*;
 
 /// Candidate pairs and the state they were built from.
 #[derive(Clone, Debug, Default)]
@@ -52,9 +54,16 @@ impl BroadPhase {
         {
             return true;
         }
-        (0..el.len()).any(|i| {
-            (el.c[i] - self.c0[i]).norm() + (el.f[i] - self.f0[i]).norm() * self.radius[i] > half
-        })
+        // In parallel runs (the answer is the same whichever run finds a mover first).
+        (0..el.len().div_ceil(RUN))
+            .into_par_iter()
+            .with_min_len(min_len())
+            .any(|run| {
+                (run * RUN..((run + 1) * RUN).min(el.len())).any(|i| {
+                    (el.c[i] - self.c0[i]).norm() + (el.f[i] - self.f0[i]).norm() * self.radius[i]
+                        > half
+                })
+            })
     }
 
     /// Rebuilds the candidate lists. `excluded(i, j)` drops pairs that must not interact (bonded);

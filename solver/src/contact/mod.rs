@@ -366,7 +366,7 @@ impl Contacts {
             clipper.pair(&a, &b, false)
         };
         let pairs = &self.broad.pairs;
-        if pairs.len() >= PARALLEL_PAIRS && rayon::current_num_threads() > 1 {
+        if pairs.len() >= PARALLEL_PAIRS && crate::parallel::min_len() == 1 {
             pairs
                 .par_iter()
                 .with_min_len(PARALLEL_PAIRS / 4)

@@ -35,12 +35,14 @@
 //! element splits).
 
 use crate::bond::{BondState, Bonds};
-use crate::element::{Elements, rot};
+use crate::element::{Elements, RUN, rot};
 use crate::fracture::SplitRequest;
 use crate::fracture::criteria::{SplitLimits, split_check};
 use crate::fracture::topology::find;
 use crate::material::principal_values;
 use crate::math::{Mat2, Real, Vec2};
+use crate::parallel::min_len;
+use rayon::prelude::*;
 
 /// Neighbourhoods of a fixed length and the stresses averaged over them.
 #[derive(Clone, Debug, Default)]
@@ -53,6 +55,11 @@ pub struct Averaging {
     patch_area: Vec<Real>,
     /// Area-weighted reference centroid of each patch, m.
     patch_centroid: Vec<Vec2>,
+    /// `patch_start[p]..patch_start[p + 1]` indexes patch p's elements (ascending) in
+    /// `patch_elements`.
+    patch_start: Vec<u32>,
+    /// The elements of each patch.
+    patch_elements: Vec<u32>,
     /// `start[i]..start[i + 1]` indexes element i's patches in `members` and `weights`.
     start: Vec<u32>,
     /// Patch indices (each element's own patch first).
@@ -65,6 +72,8 @@ pub struct Averaging {
     patch_stress: Vec<Mat2>,
     /// Averaged stresses of the last average, global frame, Pa.
     averaged: Vec<Mat2>,
+    /// `A R σ' Rᵀ` of each element at the last average, N (per unit thickness).
+    weighted: Vec<Mat2>,
 }
 
 impl Averaging {
@@ -115,8 +124,24 @@ impl Averaging {
         for (c, a) in self.patch_centroid.iter_mut().zip(&self.patch_area) {
             *c /= *a;
         }
-        // Patch adjacency through intact bonds (CSR, sorted, no repeats).
+        // The elements of each patch, ascending (a counting sort of `patch_of`).
         let np = self.patch_area.len();
+        self.patch_start.clear();
+        self.patch_start.resize(np + 1, 0);
+        for &p in &self.patch_of {
+            self.patch_start[p as usize + 1] += 1;
+        }
+        for p in 0..np {
+            self.patch_start[p + 1] += self.patch_start[p];
+        }
+        let mut fill: Vec<u32> = self.patch_start[..np].to_vec();
+        self.patch_elements.clear();
+        self.patch_elements.resize(n, 0);
+        for (i, &p) in self.patch_of.iter().enumerate() {
+            self.patch_elements[fill[p as usize] as usize] = i as u32;
+            fill[p as usize] += 1;
+        }
+        // Patch adjacency through intact bonds (CSR, sorted, no repeats).
         let mut pairs: Vec<(u32, u32)> = Vec::new();
         for k in 0..bonds.len() {
             if bonds.state[k] == BondState::Intact {
@@ -207,24 +232,54 @@ impl Averaging {
     }
 
     /// The averaged stress of every element from the elements' current corotated stresses and
-    /// rotations, global frame, Pa.
+    /// rotations, global frame, Pa. Patches, then elements, in parallel: each patch sums its
+    /// elements in ascending order and each element its patches in its neighbourhood's order,
+    /// so the result does not depend on the thread count.
     pub fn average(&mut self, el: &Elements) -> &[Mat2] {
-        self.patch_stress.fill(Mat2::zeros());
-        for i in 0..el.len() {
-            let p = self.patch_of[i] as usize;
-            self.patch_stress[p] += el.global_stress(i) * el.area[i];
-        }
-        for (s, a) in self.patch_stress.iter_mut().zip(&self.patch_area) {
-            *s /= *a;
-        }
-        for i in 0..el.len() {
-            let (s, e) = (self.start[i] as usize, self.start[i + 1] as usize);
-            let mut sum = Mat2::zeros();
-            for (p, w) in self.members[s..e].iter().zip(&self.weights[s..e]) {
-                sum += self.patch_stress[*p as usize] * *w;
-            }
-            self.averaged[i] = sum;
-        }
+        self.weighted.resize(el.len(), Mat2::zeros());
+        self.weighted
+            .par_chunks_mut(RUN)
+            .enumerate()
+            .with_min_len(min_len())
+            .for_each(|(chunk, weighted)| {
+                for (k, w) in weighted.iter_mut().enumerate() {
+                    let i = chunk * RUN + k;
+                    *w = el.global_stress(i) * el.area[i];
+                }
+            });
+        let (start, members, weighted) = (&self.patch_start, &self.patch_elements, &self.weighted);
+        self.patch_stress
+            .par_chunks_mut(RUN)
+            .zip(self.patch_area.par_chunks(RUN))
+            .enumerate()
+            .with_min_len(min_len())
+            .for_each(|(chunk, (stress, area))| {
+                for (k, (s, a)) in stress.iter_mut().zip(area).enumerate() {
+                    let p = chunk * RUN + k;
+                    let mut sum = Mat2::zeros();
+                    for &i in &members[start[p] as usize..start[p + 1] as usize] {
+                        sum += weighted[i as usize];
+                    }
+                    *s = sum / *a;
+                }
+            });
+        let (start, members, weights) = (&self.start, &self.members, &self.weights);
+        let patch_stress = &self.patch_stress;
+        self.averaged[..el.len()]
+            .par_chunks_mut(RUN)
+            .enumerate()
+            .with_min_len(min_len())
+            .for_each(|(chunk, averaged)| {
+                for (k, out) in averaged.iter_mut().enumerate() {
+                    let i = chunk * RUN + k;
+                    let (s, e) = (start[i] as usize, start[i + 1] as usize);
+                    let mut sum = Mat2::zeros();
+                    for (p, w) in members[s..e].iter().zip(&weights[s..e]) {
+                        sum += patch_stress[*p as usize] * *w;
+                    }
+                    *out = sum;
+                }
+            });
         &self.averaged
     }
 
@@ -241,35 +296,58 @@ impl Averaging {
         splits: &mut Vec<SplitRequest>,
     ) {
         self.average(el);
-        let sig = &self.averaged;
+        let sig = &self.averaged[..el.len()];
+        // Both checks in parallel runs of fixed size, each run's finds in index order, the runs
+        // concatenated in order: the lists are the serial ones on any thread count.
         if bonds_on {
-            for k in 0..bonds.len() {
-                if bonds.state[k] != BondState::Intact {
-                    continue;
-                }
-                let (a, b) = (bonds.a[k] as usize, bonds.b[k] as usize);
-                let s = (sig[a] + sig[b]) * 0.5;
-                let t0 = bonds.edge[k] / bonds.edge[k].norm();
-                let t = rot(el.rotation[a]) * t0; // unit tangent; outward normal of a: (t.y, −t.x)
-                let n = Vec2::new(t.y, -t.x);
-                let traction = s * n;
-                if bonds.exceeds(k, traction.dot(&n), traction.dot(&t)) {
-                    breaks.push(k as u32);
-                }
-            }
+            let found: Vec<Vec<u32>> = (0..bonds.len().div_ceil(RUN))
+                .into_par_iter()
+                .with_min_len(min_len())
+                .map(|chunk| {
+                    let mut out = Vec::new();
+                    for k in chunk * RUN..((chunk + 1) * RUN).min(bonds.len()) {
+                        if bonds.state[k] != BondState::Intact {
+                            continue;
+                        }
+                        let (a, b) = (bonds.a[k] as usize, bonds.b[k] as usize);
+                        let s = (sig[a] + sig[b]) * 0.5;
+                        let t0 = bonds.edge[k] / bonds.edge[k].norm();
+                        // The unit tangent; the outward normal of a is (t.y, −t.x).
+                        let t = rot(el.rotation[a]) * t0;
+                        let n = Vec2::new(t.y, -t.x);
+                        let traction = s * n;
+                        if bonds.exceeds(k, traction.dot(&n), traction.dot(&t)) {
+                            out.push(k as u32);
+                        }
+                    }
+                    out
+                })
+                .collect();
+            breaks.extend(found.into_iter().flatten());
         }
         if let Some(limits) = split_limits {
-            for (i, s) in sig.iter().enumerate() {
-                if let Some((mode, d1, d2)) =
-                    split_check(s, principal_values(s), el.size_factor[i], limits)
-                {
-                    splits.push(SplitRequest {
-                        element: i as u32,
-                        mode,
-                        directions: (d1, d2),
-                    });
-                }
-            }
+            let found: Vec<Vec<SplitRequest>> = sig
+                .par_chunks(RUN)
+                .enumerate()
+                .with_min_len(min_len())
+                .map(|(chunk, sig)| {
+                    let mut out = Vec::new();
+                    for (k, s) in sig.iter().enumerate() {
+                        let i = chunk * RUN + k;
+                        if let Some((mode, d1, d2)) =
+                            split_check(s, principal_values(s), el.size_factor[i], limits)
+                        {
+                            out.push(SplitRequest {
+                                element: i as u32,
+                                mode,
+                                directions: (d1, d2),
+                            });
+                        }
+                    }
+                    out
+                })
+                .collect();
+            splits.extend(found.into_iter().flatten());
         }
     }
 }

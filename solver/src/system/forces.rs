@@ -18,12 +18,13 @@
 //! placed from them again.
 
 use super::{MIN_DET_F, System};
-use crate::element::MAX_CELL;
-use crate::element::{Elements, rot};
+use crate::element::{ElementRun, Elements, MAX_CELL, RUN, cut, rot};
 use crate::fracture::{SplitLimits, SplitRequest, split_check};
-use crate::integrator::{KickPowers, Leapfrog, StrainMeasure};
+use crate::integrator::{Damping, KickPowers, Leapfrog, StrainMeasure};
 use crate::material::{ConstitutiveLaw, ElementLaw, PlasticState, principal_values};
 use crate::math::{LogStretch, Mat2, Real, Vec2, ddot};
+use crate::parallel::min_len;
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Wall time spent per stage of the step.
@@ -157,17 +158,21 @@ impl System {
                 kinetic: energy,
             }),
         };
+        el.run_bounds(RUN, &mut self.scratch.bounds);
+        let (bounds, tally) = (&self.scratch.bounds, &mut self.scratch.tally);
         let splits = &mut self.scratch.splits;
         let sums = match (&self.law, self.integrator.strain) {
-            (ElementLaw::Elastic(law), StrainMeasure::Log) => stage.run::<_, true>(el, law, splits),
+            (ElementLaw::Elastic(law), StrainMeasure::Log) => {
+                stage.run::<_, true>(el, law, bounds, tally, splits)
+            }
             (ElementLaw::Elastic(law), StrainMeasure::Biot) => {
-                stage.run::<_, false>(el, law, splits)
+                stage.run::<_, false>(el, law, bounds, tally, splits)
             }
             (ElementLaw::ElasticPlastic(law), StrainMeasure::Log) => {
-                stage.run::<_, true>(el, law, splits)
+                stage.run::<_, true>(el, law, bounds, tally, splits)
             }
             (ElementLaw::ElasticPlastic(law), StrainMeasure::Biot) => {
-                stage.run::<_, false>(el, law, splits)
+                stage.run::<_, false>(el, law, bounds, tally, splits)
             }
         };
         // 4b. The mesh-line point check of a conforming continuum, on the consistent traction
@@ -244,6 +249,31 @@ struct ElementSums {
     kick: KickPowers,
 }
 
+/// Each element's terms of the element stage's sums. The runs fill them in parallel; the sums
+/// add them up afterwards in element order, so every sum is the serial one, bit for bit, on any
+/// number of threads.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Tally {
+    energy: Vec<Real>,
+    dissipation: Vec<Real>,
+    kick: Vec<KickPowers>,
+}
+
+/// One run's share of a [`Tally`].
+struct TallyRun<'a> {
+    energy: &'a mut [Real],
+    dissipation: &'a mut [Real],
+    kick: &'a mut [KickPowers],
+}
+
+/// What one run of the element stage found: the splits it asks for (element order) and its first
+/// degenerate element.
+#[derive(Default)]
+struct RunFound {
+    splits: Vec<SplitRequest>,
+    degenerate: Option<(u32, Real)>,
+}
+
 impl ElementStage<'_> {
     /// For every element: the polar decomposition `F = R U`, the strain `ε` (`ln U` if `LOG`, else
     /// `U − I`), the trial stress `C : (ε − εp)` and, during a step, the law's update; the stored energy
@@ -253,25 +283,88 @@ impl ElementStage<'_> {
     /// where σ is the corotated Kirchhoff stress); during a step, the
     /// kick and drift of the element. A run of consecutive elements with the same
     /// [`Elements::cell`] is one mixing cell ([`ElementStage::mixed`]).
-    #[inline(always)]
-    fn run<L: ConstitutiveLaw, const LOG: bool>(
+    ///
+    /// The elements are taken in the runs `bounds` ([`Elements::run_bounds`]), on as many rayon
+    /// threads as there are; an element's work reads and writes only its own cell, and the sums,
+    /// the splits and the first degenerate element are gathered in element order, so the result
+    /// does not depend on the thread count.
+    fn run<L: ConstitutiveLaw + Sync, const LOG: bool>(
         &self,
         el: &mut Elements,
         law: &L,
+        bounds: &[usize],
+        tally: &mut Tally,
         splits: &mut Vec<SplitRequest>,
     ) -> ElementSums {
+        let n = el.len();
+        tally.energy.resize(n, 0.0);
+        tally.dissipation.resize(n, 0.0);
+        tally.kick.resize(n, KickPowers::default());
+        let mixing = el.has_cells();
+        let runs = el.runs(bounds);
+        let shares: Vec<TallyRun<'_>> = {
+            let mut e = cut(&mut tally.energy, bounds).into_iter();
+            let mut d = cut(&mut tally.dissipation, bounds).into_iter();
+            let mut k = cut(&mut tally.kick, bounds).into_iter();
+            std::iter::from_fn(|| {
+                Some(TallyRun {
+                    energy: e.next()?,
+                    dissipation: d.next()?,
+                    kick: k.next()?,
+                })
+            })
+            .collect()
+        };
+        let found: Vec<RunFound> = runs
+            .into_par_iter()
+            .zip(shares)
+            .with_min_len(min_len())
+            .map(|(mut run, mut share)| self.pass::<L, LOG>(&mut run, &mut share, law, mixing))
+            .collect();
         let mut sums = ElementSums {
             energy: 0.0,
             dissipation: 0.0,
             degenerate: None,
             kick: KickPowers::default(),
         };
-        let n = el.len();
-        if !el.has_cells() {
-            for i in 0..n {
-                self.single::<L, LOG>(el, law, i, &mut sums, splits);
+        for f in found {
+            sums.degenerate = sums.degenerate.or(f.degenerate);
+            splits.extend(f.splits);
+        }
+        if self.energy {
+            sums.energy = tally.energy.iter().fold(0.0, |s, e| s + e);
+            if self.dt.is_some() {
+                sums.dissipation = tally.dissipation.iter().fold(0.0, |s, e| s + e);
             }
-            return sums;
+        }
+        if let Some(leapfrog) = &self.integrate {
+            if leapfrog.kinetic {
+                sums.kick.kinetic = tally.kick.iter().fold(0.0, |s, k| s + k.kinetic);
+            }
+            if !matches!(leapfrog.damping, Damping::None) {
+                sums.kick.damp_before = tally.kick.iter().fold(0.0, |s, k| s + k.damp_before);
+                sums.kick.damp_after = tally.kick.iter().fold(0.0, |s, k| s + k.damp_after);
+            }
+        }
+        sums
+    }
+
+    /// The element stage on one run of whole cells (local indices).
+    #[inline(always)]
+    fn pass<L: ConstitutiveLaw, const LOG: bool>(
+        &self,
+        el: &mut ElementRun<'_>,
+        tally: &mut TallyRun<'_>,
+        law: &L,
+        mixing: bool,
+    ) -> RunFound {
+        let mut found = RunFound::default();
+        let n = el.area.len();
+        if !mixing {
+            for i in 0..n {
+                self.single::<L, LOG>(el, tally, law, i, &mut found);
+            }
+            return found;
         }
         let mut start = 0;
         while start < n {
@@ -280,29 +373,29 @@ impl ElementStage<'_> {
                 end += 1;
             }
             if end - start == 1 {
-                self.single::<L, LOG>(el, law, start, &mut sums, splits);
+                self.single::<L, LOG>(el, tally, law, start, &mut found);
             } else {
-                self.mixed::<L, LOG>(el, law, start..end, &mut sums, splits);
+                self.mixed::<L, LOG>(el, tally, law, start..end, &mut found);
             }
             start = end;
         }
-        sums
+        found
     }
 
     /// An element alone: its strain, its law and its force.
     #[inline(always)]
     fn single<L: ConstitutiveLaw, const LOG: bool>(
         &self,
-        el: &mut Elements,
+        el: &mut ElementRun<'_>,
+        tally: &mut TallyRun<'_>,
         law: &L,
         i: usize,
-        sums: &mut ElementSums,
-        splits: &mut Vec<SplitRequest>,
+        found: &mut RunFound,
     ) {
-        let (eps, stretch) = self.kinematics::<LOG>(el, i, sums);
-        let sigma = self.material(el, law, i, eps, splits);
-        self.book(el, i, &sigma, &eps, sums);
-        self.finish(el, i, &sigma, stretch.as_ref(), sums);
+        let (eps, stretch) = self.kinematics::<LOG>(el, i, found);
+        let sigma = self.material(el, law, i, eps, found);
+        self.book(el, tally, i, &sigma, &eps);
+        self.finish(el, tally, i, &sigma, stretch.as_ref());
     }
 
     /// A mixing cell (elements `range`, at most [`MAX_CELL`]): each element keeps its deviatoric
@@ -326,17 +419,17 @@ impl ElementStage<'_> {
     #[inline(always)]
     fn mixed<L: ConstitutiveLaw, const LOG: bool>(
         &self,
-        el: &mut Elements,
+        el: &mut ElementRun<'_>,
+        tally: &mut TallyRun<'_>,
         law: &L,
         range: std::ops::Range<usize>,
-        sums: &mut ElementSums,
-        splits: &mut Vec<SplitRequest>,
+        found: &mut RunFound,
     ) {
         let mut strain = [(Mat2::zeros(), None); MAX_CELL];
         let mut sigma = [Mat2::zeros(); MAX_CELL];
         let (mut area, mut trace) = (0.0, 0.0);
         for (k, i) in range.clone().enumerate() {
-            strain[k] = self.kinematics::<LOG>(el, i, sums);
+            strain[k] = self.kinematics::<LOG>(el, i, found);
             area += el.area[i];
             trace += el.area[i] * strain[k].0.trace();
         }
@@ -348,7 +441,7 @@ impl ElementStage<'_> {
             let eps = strain[k].0;
             mixed[k] = eps + Mat2::identity() * (0.5 * (theta - eps.trace()));
             let before = el.plastic[i].plastic_strain;
-            sigma[k] = self.material(el, law, i, mixed[k], splits);
+            sigma[k] = self.material(el, law, i, mixed[k], found);
             flowed |= el.plastic[i].plastic_strain != before;
             pressure += el.area[i] * 0.5 * sigma[k].trace();
         }
@@ -376,11 +469,11 @@ impl ElementStage<'_> {
             let s = sigma[k] + Mat2::identity() * (pressure - 0.5 * sigma[k].trace());
             if flowed {
                 el.stress[i] = s;
-                self.book(el, i, &s, &mixed[k], sums);
+                self.book(el, tally, i, &s, &mixed[k]);
             } else {
-                self.book(el, i, &sigma[k], &mixed[k], sums);
+                self.book(el, tally, i, &sigma[k], &mixed[k]);
             }
-            self.finish(el, i, &s, strain[k].1.as_ref(), sums);
+            self.finish(el, tally, i, &s, strain[k].1.as_ref());
         }
     }
 
@@ -389,15 +482,15 @@ impl ElementStage<'_> {
     #[inline(always)]
     fn kinematics<const LOG: bool>(
         &self,
-        el: &mut Elements,
+        el: &mut ElementRun<'_>,
         i: usize,
-        sums: &mut ElementSums,
+        found: &mut RunFound,
     ) -> (Mat2, Option<LogStretch>) {
         let f = el.f[i];
         if self.dt.is_some() {
             let det = f.determinant();
-            if det < MIN_DET_F && sums.degenerate.is_none() {
-                sums.degenerate = Some((i as u32, det));
+            if det < MIN_DET_F && found.degenerate.is_none() {
+                found.degenerate = Some(((el.start + i) as u32, det));
             }
         }
         let (cs, sn, u) = crate::math::polar(&f);
@@ -415,11 +508,11 @@ impl ElementStage<'_> {
     #[inline(always)]
     fn material<L: ConstitutiveLaw>(
         &self,
-        el: &mut Elements,
+        el: &mut ElementRun<'_>,
         law: &L,
         i: usize,
         eps: Mat2,
-        splits: &mut Vec<SplitRequest>,
+        found: &mut RunFound,
     ) -> Mat2 {
         let elastic = law.elastic();
         let state: &mut PlasticState = &mut el.plastic[i];
@@ -444,8 +537,8 @@ impl ElementStage<'_> {
         el.stress[i] = sigma;
         if let Some((mode, d1, d2)) = split {
             let r = rot(el.rotation[i]);
-            splits.push(SplitRequest {
-                element: i as u32,
+            found.splits.push(SplitRequest {
+                element: (el.start + i) as u32,
                 mode,
                 directions: (r * d1, r * d2),
             });
@@ -453,15 +546,22 @@ impl ElementStage<'_> {
         sigma
     }
 
-    /// Books the stored energy `½ A σ : (ε − εp)` and the plastic dissipation of element `i`
-    /// (when the pass sums energies).
+    /// Element `i`'s terms of the stored energy `½ A σ : (ε − εp)` and of the plastic
+    /// dissipation (when the pass sums energies).
     #[inline(always)]
-    fn book(&self, el: &Elements, i: usize, sigma: &Mat2, eps: &Mat2, sums: &mut ElementSums) {
+    fn book(
+        &self,
+        el: &ElementRun<'_>,
+        tally: &mut TallyRun<'_>,
+        i: usize,
+        sigma: &Mat2,
+        eps: &Mat2,
+    ) {
         if self.energy {
             let (area, state) = (el.area[i], &el.plastic[i]);
-            sums.energy += 0.5 * area * ddot(sigma, &(eps - state.plastic_strain));
+            tally.energy[i] = 0.5 * area * ddot(sigma, &(eps - state.plastic_strain));
             if self.dt.is_some() {
-                sums.dissipation += area * state.dissipation;
+                tally.dissipation[i] = area * state.dissipation;
             }
         }
     }
@@ -472,11 +572,11 @@ impl ElementStage<'_> {
     #[inline(always)]
     fn finish(
         &self,
-        el: &mut Elements,
+        el: &mut ElementRun<'_>,
+        tally: &mut TallyRun<'_>,
         i: usize,
         sigma: &Mat2,
         stretch: Option<&LogStretch>,
-        sums: &mut ElementSums,
     ) {
         let conjugate = match stretch {
             Some(stretch) => stretch.biot(sigma),
@@ -484,7 +584,7 @@ impl ElementStage<'_> {
         };
         el.gforce[i] -= rot(el.rotation[i]) * conjugate * el.area[i];
         if let Some(leapfrog) = &self.integrate {
-            leapfrog.element(el, i, &mut sums.kick);
+            tally.kick[i] = leapfrog.element(el, i);
         }
     }
 }

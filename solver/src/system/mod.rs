@@ -41,6 +41,10 @@ struct Scratch {
     splits: Vec<SplitRequest>,
     /// Elements a split created or changed.
     changed: Vec<usize>,
+    /// The runs of the element stage ([`Elements::run_bounds`]).
+    bounds: Vec<usize>,
+    /// Each element's terms of the element stage's sums.
+    tally: forces::Tally,
 }
 
 /// A bonded assembly of elements with boundary conditions, ready to step.

@@ -70,9 +70,13 @@ struct StudyArgs {
     /// OUT/report).
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Cases run at once (default: the number of cores).
+    /// Cases run at once (default: the number of cores, or of cases to compute if fewer).
     #[arg(long, short)]
     jobs: Option<usize>,
+    /// Threads of each case (default: the cores left over, cores / jobs; results are the same
+    /// on any number).
+    #[arg(long, short)]
+    threads: Option<usize>,
     /// Recompute cached cases too.
     #[arg(long)]
     force: bool,
@@ -167,6 +171,9 @@ struct CaseRunArgs {
     /// Cases of the chunk run at once.
     #[arg(long, short, default_value_t = 1)]
     jobs: usize,
+    /// Threads of each case.
+    #[arg(long, short, default_value_t = 1)]
+    threads: usize,
     /// Recompute cached cases too.
     #[arg(long)]
     force: bool,
@@ -228,6 +235,9 @@ struct RunArgs {
     /// Refuse a scene whose mesh is estimated to have more elements than this.
     #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
     max_elements: u64,
+    /// Threads of the case (default: one per core; results are the same on any number).
+    #[arg(long, short)]
+    threads: Option<usize>,
 }
 
 fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
@@ -240,7 +250,15 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         frames,
         quiet,
         max_elements,
+        threads,
     } = a;
+    if threads == Some(0) {
+        return Ok(bad_input("--threads must be at least 1"));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or_else(studies::runner::cores))
+        .build()
+        .context("starting the case's threads")?;
     let (mut sc, name) = match (&scene, &preset) {
         (Some(path), _) => match studies::case::load_scene(path) {
             Ok(s) => (
@@ -296,13 +314,15 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         Some(bar)
     };
     let mut last_line = 0.0;
-    let summary = studies::case::run_case(&sc, &out, |f| match &bar {
-        Some(b) => b.set_position((f * 1000.0) as u64),
-        None if !quiet && f - last_line >= 0.1 => {
-            eprintln!("{name}: {:.0}%", 100.0 * f);
-            last_line = f;
-        }
-        None => {}
+    let summary = pool.install(|| {
+        studies::case::run_case(&sc, &out, |f| match &bar {
+            Some(b) => b.set_position((f * 1000.0) as u64),
+            None if !quiet && f - last_line >= 0.1 => {
+                eprintln!("{name}: {:.0}%", 100.0 * f);
+                last_line = f;
+            }
+            None => {}
+        })
     })?;
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -384,12 +404,16 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         .report
         .clone()
         .unwrap_or_else(|| studies::report::default_dir(as_defined, &def.name, &out));
-    let jobs = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-    });
-    if jobs == 0 {
+    if a.jobs == Some(0) {
         return Ok(bad_input("--jobs must be at least 1"));
     }
+    if a.threads == Some(0) {
+        return Ok(bad_input("--threads must be at least 1"));
+    }
+    let cores = studies::runner::cores();
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| a.threads.map_or(cores, |t| (cores / t).max(1)));
     let progress = if a.quiet {
         studies::runner::Progress::Quiet
     } else if std::io::stderr().is_terminal() {
@@ -400,6 +424,7 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
     let options = studies::runner::RunOptions {
         force: a.force,
         progress,
+        threads: a.threads.unwrap_or(0),
         ..studies::runner::RunOptions::for_study(&def, jobs, a.frames)
     };
     let mut command = format!("cargo study {}", a.study);
@@ -474,13 +499,14 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
     let failed = run.failed();
     if !a.quiet {
         println!(
-            "{}: {} cases ({} computed, {} cached) in {:.1} s with {} jobs",
+            "{}: {} cases ({} computed, {} cached) in {:.1} s, {} at once × {} thread(s) each",
             def.name,
             run.results.len(),
             run.computed,
             run.cached,
             run.wall_seconds,
-            jobs
+            run.split.0,
+            run.split.1
         );
         for r in &run.results {
             println!("  {}", studies::runner::describe(r));
@@ -670,6 +696,7 @@ fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
         .map_or_else(|| PathBuf::from("."), std::path::Path::to_path_buf);
     let options = studies::runner::RunOptions {
         jobs: a.jobs.max(1),
+        threads: a.threads.max(1),
         force: a.force,
         frames: manifest.frames,
         final_frame: manifest.final_frame,
