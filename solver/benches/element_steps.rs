@@ -21,6 +21,9 @@
 //!   the conforming continuum. Each prints its step once, so simulated seconds per wall second
 //!   are `(element-steps/s) × dt / elements`.
 //!
+//! * `continuum_threads`: `continuum_plastic` on the conforming continuum in rayon pools of 1
+//!   and 2 threads (the results are the same; the speed-up is the point).
+//!
 //! divan reports time per iteration; one iteration is `STEPS` steps of the whole system, and the
 //! throughput counter gives element-steps per second.
 
@@ -212,4 +215,33 @@ fn continuum_intact(bencher: divan::Bencher, continuum: &str) {
 #[divan::bench(args = ["bonded", "conforming"], sample_count = 10)]
 fn continuum_plastic(bencher: divan::Bencher, continuum: &str) {
     continuum_scene(bencher, continuum, true);
+}
+
+/// The calibrated cells with plasticity and failure checks on the conforming continuum, in a pool
+/// of `threads` threads.
+#[divan::bench(args = [1, 2], sample_count = 10)]
+fn continuum_threads(bencher: divan::Bencher, threads: usize) {
+    let mut scene = Scene::paper(1.0);
+    scene.mesh.density = 5.0;
+    scene.mesh.cells = Cells::Mixed;
+    scene.mesh.jitter = 0.2;
+    scene.numerics.strain = StrainMeasure::Log;
+    scene.mesh.continuum = solver::Continuum::Conforming;
+    let mut sim = match Simulation::new(&scene) {
+        Ok(s) => s,
+        Err(e) => panic!("continuum scene invalid: {e}"),
+    };
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(p) => p,
+        Err(e) => panic!("no pool of {threads} threads: {e}"),
+    };
+    let sys = sim.system_mut();
+    let elements = sys.elements().len();
+    bencher
+        .counter(ItemsCount::new(elements * STEPS as usize))
+        .bench_local(|| {
+            if let Err(h) = pool.install(|| sys.run(STEPS)) {
+                panic!("continuum scene on {threads} threads diverged: {h}");
+            }
+        });
 }

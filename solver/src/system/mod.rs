@@ -368,8 +368,10 @@ impl System {
             .sum()
     }
 
-    /// Advances `n` steps, stopping early on divergence or a degenerate element.
+    /// Advances `n` steps, stopping early on divergence or a degenerate element. Like
+    /// [`crate::Simulation::run`], it uses every thread of the rayon pool it is installed in.
     pub fn run(&mut self, n: u64) -> Result<(), Halt> {
+        let _team = crate::parallel::Team::gather();
         for _ in 0..n {
             self.step()?;
         }
