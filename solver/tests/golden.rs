@@ -1,36 +1,88 @@
-//! Bit-identity check for refactors: runs twelve short scenes that together exercise every stage of
-//! the step (elastic, viscoplastic, rate-independent, fracture with splits, the fragment size
-//! measure, eq. 1 mesh lines, the three dampings, mass scaling, power-law flow, an unstable step,
-//! a stiff contact penalty, and the conforming continuum with point checks, averaged checks and plastic flow) and prints, per scene, its status, steps, peak and a hash of the whole
-//! outcome (timings zeroed) and of its frames.
+//! Bit-identity guard: twelve short scenes that together exercise every stage of the step
+//! (elastic, viscoplastic, rate-independent, fracture with splits, the fragment size measure, eq. 1
+//! mesh lines, the three dampings, mass scaling, power-law flow, an unstable step, a stiff contact
+//! penalty, and the conforming continuum with point checks, averaged checks and plastic flow),
+//! each reduced to one line: its status, steps, peak and an FNV-1a hash of the whole outcome
+//! (wall times zeroed) and of its frames.
 //!
-//! A change that must not move results prints the same hashes before and after: run it in a
-//! worktree of the old commit and in the new one, and diff the output (the wall times in
-//! parentheses differ). `cargo run --release -p indent-solver --example golden [INDEX]`, with
-//! `RAYON_NUM_THREADS` the threads of each run.
-#![allow(clippy::unwrap_used, missing_docs)]
+//! The lines are committed in `snapshots/golden_*.txt`. A refactor that must not move results
+//! leaves them as they are; a change of physics moves them, and then the test writes
+//! `golden_*.txt.new` beside them: review the change, move the file over the old one, and say in
+//! the commit why the numbers moved. The hashes are of this toolchain's and this C library's
+//! floating point (`ln_1p`, `atan2` and the like come from libm): on another platform the first
+//! run may differ, which says nothing about the code.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use solver::fracture::MeshLine;
 use solver::material::{Flow, Mode};
 use solver::observer::{Frame, Observer};
 use solver::strength::SizeMeasure;
 use solver::{Damping, Scene, Simulation};
-use std::hash::{Hash, Hasher};
+use std::path::PathBuf;
 
 struct Frames(Vec<String>);
+
 impl Observer for Frames {
     fn on_frame(&mut self, f: &Frame) {
         self.0.push(format!("{f:?}"));
     }
 }
 
-fn h(s: &str) -> u64 {
-    let mut x = std::collections::hash_map::DefaultHasher::new();
-    s.hash(&mut x);
-    x.finish()
+/// FNV-1a, 64 bits: stable across runs, builds and Rust versions (unlike `DefaultHasher`).
+fn fnv(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
-fn main() {
-    let only: Option<usize> = std::env::args().nth(1).and_then(|a| a.parse().ok());
+/// One line per scene: name, status, steps, peak and the hashes of the outcome and the frames.
+fn lines(scenes: &[(&str, Scene)]) -> String {
+    let mut out = String::new();
+    for (name, s) in scenes {
+        let mut sim = Simulation::new(s).unwrap();
+        let mut fr = Frames(Vec::new());
+        let mut o = sim.run(&mut fr);
+        let c = &mut o.counters;
+        c.wall_seconds = 0.0;
+        c.bonds_seconds = 0.0;
+        c.contact_seconds = 0.0;
+        c.broad_seconds = 0.0;
+        c.elements_seconds = 0.0;
+        c.element_steps_per_second = 0.0;
+        out.push_str(&format!(
+            "{name:19} {:?} steps {} peak {:.17e} out {:016x} frames {:016x}\n",
+            o.status,
+            o.counters.steps,
+            o.peak.pressure,
+            fnv(&format!("{o:?}")),
+            fnv(&fr.0.join("|")),
+        ));
+    }
+    out
+}
+
+/// Compares `got` with `snapshots/NAME.txt`; on a difference writes `NAME.txt.new` and fails.
+fn check(name: &str, got: &str) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../snapshots");
+    let path = dir.join(format!("{name}.txt"));
+    let want = std::fs::read_to_string(&path).unwrap_or_default();
+    let new = dir.join(format!("{name}.txt.new"));
+    if got == want {
+        let _ = std::fs::remove_file(&new);
+        return;
+    }
+    std::fs::write(&new, got).unwrap();
+    panic!(
+        "the outcomes moved:\n--- {}\n{want}+++ {}\n{got}\nIf they should have, move the new file over the old and say why in the commit.",
+        path.display(),
+        new.display()
+    );
+}
+
+/// Claim: the nine scenes on the bonded continuum (the scene default) end exactly as committed.
+/// Reference: `snapshots/golden_bonded.txt`; tolerance: none (bit-identical).
+#[test]
+fn bonded_scenes_end_as_committed() {
     let mut scenes: Vec<(&str, Scene)> = Vec::new();
     let mut s = Scene::paper(1.0);
     s.layer.thickness = 15.0;
@@ -97,6 +149,15 @@ fn main() {
         cap: 4.0,
     };
     scenes.push(("local-rate4", s));
+    check("golden_bonded", &lines(&scenes));
+}
+
+/// Claim: the three scenes on the conforming continuum end exactly as committed (on any number
+/// of threads: `tests/threads.rs`). Reference: `snapshots/golden_conforming.txt`;
+/// tolerance: none (bit-identical).
+#[test]
+fn conforming_scenes_end_as_committed() {
+    let mut scenes: Vec<(&str, Scene)> = Vec::new();
     // The conforming continuum: point checks at base strength (bonds break, nodes are
     // duplicated, triangles split), the calibrated model's averaged checks, and a
     // rate-independent plastic punch with local damping.
@@ -141,33 +202,5 @@ fn main() {
     s.run.end_time = 0.05;
     s.run.output_interval = 0.005;
     scenes.push(("conforming-bearing", s));
-    for (k, (name, s)) in scenes.iter().enumerate() {
-        if only.is_some_and(|o| o != k) {
-            continue;
-        }
-        let t = std::time::Instant::now();
-        let mut sim = Simulation::new(s).unwrap();
-        let mut fr = Frames(Vec::new());
-        // In a pool of RAYON_NUM_THREADS threads (default: one per core): the hashes must not
-        // depend on it.
-        let pool = rayon::ThreadPoolBuilder::new().build().unwrap();
-        let mut out = pool.install(|| sim.run(&mut fr));
-        let c = &mut out.counters;
-        c.wall_seconds = 0.0;
-        c.bonds_seconds = 0.0;
-        c.contact_seconds = 0.0;
-        c.broad_seconds = 0.0;
-        c.elements_seconds = 0.0;
-        c.element_steps_per_second = 0.0;
-        let js = format!("{out:?}");
-        println!(
-            "{name:18} {:?} steps {} peak {:.17e} out {:016x} frames {:016x}  ({:.1}s)",
-            out.status,
-            out.counters.steps,
-            out.peak.pressure,
-            h(&js),
-            h(&fr.0.join("|")),
-            t.elapsed().as_secs_f64()
-        );
-    }
+    check("golden_conforming", &lines(&scenes));
 }
