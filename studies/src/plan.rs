@@ -17,9 +17,23 @@ use std::path::{Path, PathBuf};
 /// The manifest's file name in the output folder.
 pub const MANIFEST: &str = "manifest.toml";
 
-/// Element-steps per second and core assumed for time estimates: the committed reports measure
-/// 1.2e6 to 7.6e6 (`element_steps_per_s`), so this is a cautious middle.
+/// Element-steps per second and core assumed for time estimates of the bonded continuum (squares
+/// or bonded triangles): the committed reports measure 1.2e6 to 7.6e6 (`element_steps_per_s`),
+/// so this is a cautious middle.
 pub const ASSUMED_RATE: f64 = 2.5e6;
+
+/// The same for the conforming continuum (one core, release build, both cores busy with cases):
+/// `size-effect` measures 4.9e6, 5.4e6 and 4.8e6 for B = 1.0, 0.6 and 0.2 m, `mesh-peak`'s
+/// density-20 case 5.0e6 (the calibrated model: plasticity, averaged checks, contact).
+pub const ASSUMED_RATE_CONFORMING: f64 = 4.8e6;
+
+/// The rate [`estimate`] assumes for `scene`'s continuum.
+pub fn assumed_rate(scene: &Scene) -> f64 {
+    match scene.mesh.continuum {
+        solver::Continuum::Conforming => ASSUMED_RATE_CONFORMING,
+        solver::Continuum::Bonded => ASSUMED_RATE,
+    }
+}
 
 /// What a case is expected to cost, from its scene alone (nothing is meshed).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,9 +55,23 @@ pub struct Estimate {
 /// a cell's triangles; `limit-load` measures 3.05–3.08 at densities 2 to 8), and `1 − jitter`
 /// shorter again: a fan vertex moved by up to `jitter` of the half cell comes that much closer to
 /// a side.
+///
+/// The conforming continuum has no penalty: its step is the triangles' own, `dt ≈ 0.25 (1 −
+/// jitter) h sf √ms / c` (the committed `size-effect` and `mesh-peak` steps give factors 0.20 to
+/// 0.22 in place of 0.25 × 0.8 = 0.20 at jitter 0.2).
 pub fn time_step(scene: &Scene) -> f64 {
     if let Some(dt) = scene.numerics.time_step {
         return dt;
+    }
+    let c = (scene.material.young / scene.material.density).sqrt();
+    if scene.mesh.continuum == solver::Continuum::Conforming {
+        let h = scene.quadtree().smallest_size();
+        return 0.25
+            * (1.0 - scene.mesh.jitter.clamp(0.0, 0.9))
+            * h
+            * scene.numerics.safety_factor
+            * scene.numerics.mass_scaling.sqrt()
+            / c;
     }
     let cells = match scene.mesh.cells {
         solver::Cells::Squares => 1.0,
@@ -52,7 +80,6 @@ pub fn time_step(scene: &Scene) -> f64 {
         }
     };
     let h = cells * scene.quadtree().smallest_size();
-    let c = (scene.material.young / scene.material.density).sqrt();
     0.5 * h * scene.numerics.safety_factor * scene.numerics.mass_scaling.sqrt()
         / (c * (1.0 + scene.bond.penalty_factor).sqrt())
 }
@@ -66,7 +93,7 @@ pub fn estimate(scene: &Scene) -> Estimate {
         elements,
         steps,
         element_steps,
-        seconds: element_steps / ASSUMED_RATE,
+        seconds: element_steps / assumed_rate(scene),
     }
 }
 
@@ -285,6 +312,24 @@ mod tests {
             assert!(
                 (dt / solver_dt - 1.0).abs() < 0.1,
                 "density {density}: {dt} against {solver_dt}"
+            );
+        }
+    }
+
+    /// The estimate on the conforming continuum (the calibrated cells: mixed, jitter 0.2) is
+    /// within 15% of the step the solver chooses, for B = 1.0 and 0.2 m at densities 5 and 10.
+    #[test]
+    fn time_step_matches_the_solver_on_the_conforming_continuum() {
+        for (width, density) in [(1.0, 5.0), (1.0, 10.0), (0.2, 5.0)] {
+            let mut scene = Scene::paper(width);
+            scene.mesh.cells = solver::Cells::Mixed;
+            scene.mesh.jitter = 0.2;
+            scene.mesh.continuum = solver::Continuum::Conforming;
+            scene.mesh.density = density;
+            let (dt, solver_dt) = (time_step(&scene), solver_step(&scene));
+            assert!(
+                (dt / solver_dt - 1.0).abs() < 0.15,
+                "B = {width} m, density {density}: {dt} against {solver_dt}"
             );
         }
     }

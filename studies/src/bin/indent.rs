@@ -556,13 +556,21 @@ fn print_plan(m: &studies::plan::Manifest, path: &std::path::Path) {
         );
     }
     let t = m.total();
+    let longest = m
+        .cases
+        .iter()
+        .map(|c| c.estimate.seconds)
+        .fold(0.0, f64::max);
+    let cores = studies::runner::cores();
     println!(
-        "total: {} cases, {} elements, {:.3e} element-steps, about {} of one core at {:.1e} element-steps/s (an upper bound: runs may stop early)",
+        "total: {} cases, {} elements, {:.3e} element-steps, about {} of one core at {:.1e} element-steps/s ({:.1e} on the conforming continuum); on {cores} cores about {} (the longest case, or the total shared out). Upper bounds: runs may stop before the end time",
         m.cases.len(),
         t.elements,
         t.element_steps,
         studies::plan::human_seconds(t.seconds),
-        studies::plan::ASSUMED_RATE
+        studies::plan::ASSUMED_RATE,
+        studies::plan::ASSUMED_RATE_CONFORMING,
+        studies::plan::human_seconds(longest.max(t.seconds / cores as f64)),
     );
     println!("manifest: {}", path.display());
 }
