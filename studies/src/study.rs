@@ -686,6 +686,26 @@ fn set_checked(
     }
 }
 
+/// `scene` with the dotted `key` set to `value` (`indent run --set`), checked as a study's
+/// `--set` is: a key that is not a scene field, or a value of the wrong type, is an error naming
+/// the key and `origin`.
+pub fn override_scene(
+    scene: &Scene,
+    key: &str,
+    value: Value,
+    origin: &str,
+) -> Result<Scene, StudyError> {
+    let mut t = Table::try_from(scene).map_err(|e| StudyError::Parse {
+        file: origin.to_string(),
+        message: e.to_string(),
+    })?;
+    set_checked(&mut t, key, value, key, origin)?;
+    to_scene(&t).map_err(|e| StudyError::Parse {
+        file: origin.to_string(),
+        message: e.message().to_string(),
+    })
+}
+
 /// Parses the value of `--set key=value` as TOML; a bare word is a string.
 pub fn parse_override(arg: &str) -> Result<(String, Value), String> {
     let (key, text) = arg

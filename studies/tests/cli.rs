@@ -268,3 +268,46 @@ fn killed_study_resumes() {
 fn tempdir(tag: &str) -> std::path::PathBuf {
     common::tempdir("cli", tag)
 }
+
+/// `indent run --set KEY=VALUE` changes the scene as `indent study --set` does: the value reaches
+/// the resolved case.toml, and an unknown key or a value of the wrong type is exit 2 with one
+/// line naming the key; `--threads 0` is refused likewise.
+#[test]
+fn run_set_changes_the_scene_and_refuses_bad_keys() {
+    let dir = tempdir("run-set");
+    let out = dir.join("out");
+    let (code, _, err) = indent(&[
+        "run",
+        "--preset",
+        "paper-b1.0",
+        "--set",
+        "mesh.density=3",
+        "--set",
+        "layer.thickness=15.0",
+        "--end-time",
+        "0.001",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let resolved = studies::case::load_scene(&out.join("case.toml")).unwrap();
+    assert_eq!(
+        (resolved.mesh.density, resolved.layer.thickness),
+        (3.0, 15.0)
+    );
+    for (arg, expect) in [
+        ("mesh.densty=4", "unknown key `mesh.densty`"),
+        ("mesh.density=abc", "`mesh.density`"),
+    ] {
+        let (code, _, err) = indent(&["run", "--set", arg, "--end-time", "0.001", "--quiet"]);
+        assert_eq!(code, 2, "{arg}: {err}");
+        assert!(err.contains(expect), "{arg}: {err}");
+        assert_eq!(err.lines().count(), 1, "{arg}: {err}");
+    }
+    let (code, _, err) = indent(&["run", "--threads", "0", "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--threads"), "{err}");
+}

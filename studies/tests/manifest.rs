@@ -133,8 +133,8 @@ fn collect_names_missing_cases() {
     assert!(err.contains("width-1.0_penalty_factor-50.0"), "{err}");
 }
 
-/// Bad manifests and indices are exit 2 with one line naming the file: an index past the end,
-/// a hash that this build does not give (the solver changed since the plan), a missing file.
+/// Bad manifests and indices are exit 2 with one line naming the file: an index past the end
+/// (also one whose first case overflows), a hash that this build does not give (the solver changed since the plan), a missing file.
 #[test]
 fn bad_manifest_input_is_one_line() {
     let dir = tempdir("bad");
@@ -147,6 +147,24 @@ fn bad_manifest_input_is_one_line() {
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("manifest.toml") && err.contains("4 cases"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // An index whose first case overflows (index × chunk past usize) is past the end too.
+    let huge = usize::MAX.to_string();
+    let (code, _, err) = indent(&[
+        "case",
+        "run",
+        "--manifest",
+        path,
+        "--index",
+        &huge,
+        "--chunk",
+        "2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("manifest.toml") && err.contains("4 cases") && err.contains(&huge),
         "{err}"
     );
     assert_eq!(err.lines().count(), 1, "{err}");

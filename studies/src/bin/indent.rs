@@ -53,6 +53,7 @@ enum Command {
     ///
     /// Examples:
     ///   indent run --preset paper-b1.0 --end-time 0.05
+    ///   indent run --preset calibrated-b0.2 --set mesh.density=3 --threads 2
     ///   indent run my-scene.toml --out out/my-scene --frames 0.1,0.2,0.3
     #[command(verbatim_doc_comment)]
     Run(RunArgs),
@@ -238,6 +239,10 @@ struct RunArgs {
     /// Threads of the case (default: one per core; results are the same on any number).
     #[arg(long, short)]
     threads: Option<usize>,
+    /// Change the scene, e.g. --set mesh.density=4 (repeatable; after the file or preset, before
+    /// --end-time, --density and --frames).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
@@ -251,6 +256,7 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         quiet,
         max_elements,
         threads,
+        set,
     } = a;
     if threads == Some(0) {
         return Ok(bad_input("--threads must be at least 1"));
@@ -279,6 +285,16 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         },
         (None, None) => (solver::Scene::default(), "paper-b1.0".to_string()),
     };
+    for arg in &set {
+        let applied = studies::study::parse_override(arg).and_then(|(k, v)| {
+            studies::study::override_scene(&sc, &k, v, &format!("--set {arg}"))
+                .map_err(|e| e.to_string())
+        });
+        match applied {
+            Ok(s) => sc = s,
+            Err(e) => return Ok(bad_input(&e)),
+        }
+    }
     if let Some(t) = end_time {
         sc.run.end_time = t;
     }
@@ -673,8 +689,14 @@ fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
         },
     };
     let chunk = a.chunk.max(1);
-    let first = index * chunk;
-    let last = (first + chunk).min(manifest.cases.len());
+    let Some(first) = index.checked_mul(chunk) else {
+        return Ok(bad_input(&format!(
+            "{}: task {index} with --chunk {chunk} is past any manifest (the manifest has {} cases)",
+            a.manifest.display(),
+            manifest.cases.len()
+        )));
+    };
+    let last = first.saturating_add(chunk).min(manifest.cases.len());
     if first >= manifest.cases.len() {
         return Ok(bad_input(&format!(
             "{}: task {index} with --chunk {chunk} starts at case {first}, but the manifest has {} cases",
