@@ -114,7 +114,7 @@ fn results_table_is_identical_with_one_and_two_jobs() {
 /// Two cases on the conforming continuum that fracture (the paper's point checks on mixed cells
 /// at base strength, s = 1, density 3, 30 ms: bonds break and elements split at the punch corner,
 /// so nodes are duplicated and triangles cut): the results table is identical with one and two
-/// jobs, and something broke.
+/// jobs and with two threads per case, and something broke.
 #[test]
 fn conforming_fracture_is_identical_with_one_and_two_jobs() {
     let study = small(
@@ -129,14 +129,20 @@ fn conforming_fracture_is_identical_with_one_and_two_jobs() {
         "#,
     );
     let cases = study.expand().unwrap();
-    let table = |jobs: usize| {
-        let out = tempdir(&format!("conforming-jobs{jobs}"));
-        let run = run_study(&study, &cases, &out, &options(jobs)).unwrap();
+    let table = |jobs: usize, threads: usize| {
+        let out = tempdir(&format!("conforming-jobs{jobs}-threads{threads}"));
+        let options = RunOptions {
+            threads,
+            ..options(jobs)
+        };
+        let run = run_study(&study, &cases, &out, &options).unwrap();
+        assert_eq!(run.split, (jobs, threads));
         let df = studies::results::table(&study, &run.results).unwrap();
         studies::results::without_timings(&df)
     };
-    let (one, two) = (table(1), table(2));
+    let (one, two, threaded) = (table(1, 1), table(2, 1), table(1, 2));
     assert!(one.equals_missing(&two), "{one}\n{two}");
+    assert!(one.equals_missing(&threaded), "{one}\n{threaded}");
     let broken = studies::results::f64s(&one, "bonds_broken").unwrap();
     let splits = studies::results::f64s(&one, "splits").unwrap();
     eprintln!("bonds broken {broken:?}, splits {splits:?}");
