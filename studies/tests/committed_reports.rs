@@ -80,3 +80,35 @@ fn committed_reports_render_the_same_from_their_results() {
         }
     }
 }
+
+/// Every committed report was made by the solver committed beside it: the `| solver |` line of
+/// each `reports/<study>/summary.md` names this build's solver (version and source fingerprint).
+/// A report from another solver fails the test, named with the command that regenerates it.
+#[test]
+fn committed_reports_are_from_the_committed_solver() {
+    let want = format!("`{}`", studies::case_dir::SOLVER_VERSION);
+    let mut stale = Vec::new();
+    for b in studies::builtin::BUILTIN {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../reports")
+            .join(b.name)
+            .join("summary.md");
+        let md = std::fs::read_to_string(&path).unwrap();
+        let line = md.lines().find(|l| l.starts_with("| solver |"));
+        match line {
+            Some(l) if l.contains(&want) => {}
+            _ => stale.push(format!(
+                "reports/{}/summary.md: {} (regenerate it: cargo study {})",
+                b.name,
+                line.unwrap_or("no solver line"),
+                b.name
+            )),
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "reports made by another solver than this one ({}):\n{}",
+        studies::case_dir::SOLVER_VERSION,
+        stale.join("\n")
+    );
+}
