@@ -194,6 +194,7 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
     ]);
     md.push_str(&markdown_table(df, &cols)?);
     md.push_str(&rising_note(df)?);
+    md.push_str(&balance_note(df)?);
     let failed: Vec<String> = strings(df, "reason")?
         .into_iter()
         .zip(strings(df, "id")?)
@@ -215,6 +216,30 @@ pub fn default_dir(builtin_as_defined: bool, name: &str, out: &Path) -> PathBuf 
     } else {
         out.join("report")
     }
+}
+
+/// The energy ledger's error above which a case's energies do not balance: 1% of the largest
+/// energy (`balance_error`).
+pub const BALANCE_LIMIT: f64 = 0.01;
+
+/// The cases whose energy ledger does not close to [`BALANCE_LIMIT`], named with their error, or
+/// nothing when every case closes.
+fn balance_note(df: &DataFrame) -> Result<String> {
+    let off: Vec<String> = f64s(df, "balance_error")?
+        .into_iter()
+        .zip(strings(df, "id")?)
+        .filter(|(e, _)| e.is_finite() && *e >= BALANCE_LIMIT)
+        .map(|(e, id)| format!("`{id}` ({:.1}%)", e * 100.0))
+        .collect();
+    if off.is_empty() {
+        return Ok(String::new());
+    }
+    Ok(format!(
+        "\nEnergy balance over {:.0}% of the largest energy (the ledger does not close; read these \
+         cases' energies with care): {}.\n",
+        BALANCE_LIMIT * 100.0,
+        off.join(", ")
+    ))
 }
 
 /// What "still rising" means for the cases it marks, by how each ended: at the end time the
@@ -285,5 +310,21 @@ mod tests {
         let none =
             df!("status" => ["finished", "collapsed"], "peak_at_end" => [false, false]).unwrap();
         assert_eq!(rising_note(&none).unwrap(), "");
+    }
+
+    /// The balance note names exactly the cases at or over 1% with their error (a diverged
+    /// case's NaN is not a number to judge), and is empty when every case closes.
+    #[test]
+    fn balance_note_names_the_cases_that_do_not_close() {
+        let df = df!(
+            "id" => ["a", "b", "c", "d"],
+            "balance_error" => [0.0099, 0.01, 0.064, f64::NAN],
+        )
+        .unwrap();
+        let note = balance_note(&df).unwrap();
+        assert!(note.contains("`b` (1.0%), `c` (6.4%)."), "{note}");
+        assert!(!note.contains("`a`") && !note.contains("`d`"), "{note}");
+        let fine = df!("id" => ["a"], "balance_error" => [1e-6]).unwrap();
+        assert_eq!(balance_note(&fine).unwrap(), "");
     }
 }
