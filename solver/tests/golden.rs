@@ -14,19 +14,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use solver::fracture::MeshLine;
-use solver::material::{Flow, Mode};
-use solver::observer::{Frame, Observer};
+use solver::material::Flow;
 use solver::strength::SizeMeasure;
-use solver::{Damping, Scene, Simulation};
+use solver::{Damping, Scene};
 use std::path::PathBuf;
 
-struct Frames(Vec<String>);
-
-impl Observer for Frames {
-    fn on_frame(&mut self, f: &Frame) {
-        self.0.push(format!("{f:?}"));
-    }
-}
+mod common;
+use common::{conforming, outcome_without_timings, plastic_punch};
 
 /// FNV-1a, 64 bits: stable across runs, builds and Rust versions (unlike `DefaultHasher`).
 fn fnv(s: &str) -> u64 {
@@ -39,23 +33,14 @@ fn fnv(s: &str) -> u64 {
 fn lines(scenes: &[(&str, Scene)]) -> String {
     let mut out = String::new();
     for (name, s) in scenes {
-        let mut sim = Simulation::new(s).unwrap();
-        let mut fr = Frames(Vec::new());
-        let mut o = sim.run(&mut fr);
-        let c = &mut o.counters;
-        c.wall_seconds = 0.0;
-        c.bonds_seconds = 0.0;
-        c.contact_seconds = 0.0;
-        c.broad_seconds = 0.0;
-        c.elements_seconds = 0.0;
-        c.element_steps_per_second = 0.0;
+        let (o, frames) = outcome_without_timings(s);
         out.push_str(&format!(
             "{name:19} {:?} steps {} peak {:.17e} out {:016x} frames {:016x}\n",
             o.status,
             o.counters.steps,
             o.peak.pressure,
             fnv(&format!("{o:?}")),
-            fnv(&fr.0.join("|")),
+            fnv(&frames.join("|")),
         ));
     }
     out
@@ -100,16 +85,7 @@ fn bonded_scenes_end_as_committed() {
     s.mesh.density = 4.0;
     s.run.end_time = 0.02;
     scenes.push(("elastic", s));
-    let mut s = Scene::paper(1.0);
-    s.model.failure = false;
-    s.plastic.mode = Mode::RateIndependent;
-    s.plastic.softening = false;
-    s.layer.thickness = 10.0;
-    s.layer.half_width = 10.0;
-    s.mesh.density = 4.0;
-    s.numerics.damping = Damping::Local { alpha: 0.8 };
-    s.indenter.velocity = 1.0;
-    s.run.collapse_fraction = 0.0;
+    let mut s = plastic_punch(Scene::paper(1.0));
     s.run.end_time = 0.02;
     s.run.output_interval = 0.002;
     scenes.push(("bearing", s));
@@ -161,22 +137,14 @@ fn conforming_scenes_end_as_committed() {
     // The conforming continuum: point checks at base strength (bonds break, nodes are
     // duplicated, triangles split), the calibrated model's averaged checks, and a
     // rate-independent plastic punch with local damping.
-    let conforming = |width: f64| {
-        let mut s = Scene::paper(width);
-        s.mesh.continuum = solver::scene::Continuum::Conforming;
-        s.mesh.cells = solver::scene::Cells::Mixed;
-        s.mesh.jitter = 0.2;
-        s.numerics.strain = solver::integrator::StrainMeasure::Log;
-        s
-    };
-    let mut s = conforming(1.0);
+    let mut s = conforming(Scene::paper(1.0));
     s.mesh.density = 3.0;
     s.strength.curve = solver::strength::SizeStrength::Constant;
     s.run.end_time = 0.03;
     s.run.output_interval = 0.005;
     s.run.frames = vec![0.03];
     scenes.push(("conforming-point", s));
-    let mut s = conforming(0.2);
+    let mut s = conforming(Scene::paper(0.2));
     s.mesh.density = 5.0;
     s.failure.averaging_length = 0.1;
     s.strength.measure = SizeMeasure::Contact;
@@ -189,16 +157,7 @@ fn conforming_scenes_end_as_committed() {
     };
     s.run.end_time = 0.03;
     scenes.push(("conforming-averaged", s));
-    let mut s = conforming(1.0);
-    s.model.failure = false;
-    s.plastic.mode = Mode::RateIndependent;
-    s.plastic.softening = false;
-    s.layer.thickness = 10.0;
-    s.layer.half_width = 10.0;
-    s.mesh.density = 4.0;
-    s.numerics.damping = Damping::Local { alpha: 0.8 };
-    s.indenter.velocity = 1.0;
-    s.run.collapse_fraction = 0.0;
+    let mut s = plastic_punch(conforming(Scene::paper(1.0)));
     s.run.end_time = 0.05;
     s.run.output_interval = 0.005;
     scenes.push(("conforming-bearing", s));

@@ -4,57 +4,27 @@
 //! by the data (`parallel::RUN`), and every sum, list and first find is gathered in index order.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use solver::integrator::StrainMeasure;
-use solver::material::Mode;
-use solver::observer::{Frame, Observer};
-use solver::scene::{Cells, Continuum};
-use solver::{Damping, Outcome, Scene, Simulation};
+use solver::{Outcome, Scene};
+
+mod common;
+use common::{conforming, outcome_without_timings, plastic_punch};
 
 /// The tests of this file run one at a time: each uses pools of up to four threads on a machine
 /// of two cores.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// Collects the frames a run takes, as text.
-struct Frames(Vec<String>);
-
-impl Observer for Frames {
-    fn on_frame(&mut self, f: &Frame) {
-        self.0.push(format!("{f:?}"));
-    }
-}
-
-/// The paper's scene on the conforming continuum of the calibrated preset (mixed cells, jittered
-/// fans, logarithmic strain).
-fn conforming(width: f64) -> Scene {
-    let mut s = Scene::paper(width);
-    s.mesh.continuum = Continuum::Conforming;
-    s.mesh.cells = Cells::Mixed;
-    s.mesh.jitter = 0.2;
-    s.numerics.strain = StrainMeasure::Log;
-    s
-}
-
 /// The whole outcome (wall times zeroed) and the frames of `scene`, run in a pool of `threads`
 /// threads, or on the calling thread when `None`.
 fn outcome(scene: &Scene, threads: Option<usize>) -> (String, Vec<String>, Outcome) {
-    let mut sim = Simulation::new(scene).unwrap();
-    let mut frames = Frames(Vec::new());
-    let mut out = match threads {
+    let (out, frames) = match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
             .unwrap()
-            .install(|| sim.run(&mut frames)),
-        None => sim.run(&mut frames),
+            .install(|| outcome_without_timings(scene)),
+        None => outcome_without_timings(scene),
     };
-    let c = &mut out.counters;
-    c.wall_seconds = 0.0;
-    c.bonds_seconds = 0.0;
-    c.contact_seconds = 0.0;
-    c.broad_seconds = 0.0;
-    c.elements_seconds = 0.0;
-    c.element_steps_per_second = 0.0;
-    (format!("{out:?}"), frames.0, out)
+    (format!("{out:?}"), frames, out)
 }
 
 /// Runs `scene` alone and on 1, 2 and 4 threads; asserts the four outcomes are identical and
@@ -62,10 +32,7 @@ fn outcome(scene: &Scene, threads: Option<usize>) -> (String, Vec<String>, Outco
 fn same_on_any_thread_count(scene: &Scene) -> Outcome {
     let (serial, serial_frames, out) = outcome(scene, None);
     for threads in [1, 2, 4] {
-        let (text, frames) = {
-            let (t, f, _) = outcome(scene, Some(threads));
-            (t, f)
-        };
+        let (text, frames, _) = outcome(scene, Some(threads));
         assert!(
             text == serial,
             "{threads} threads:\n{text}\nalone:\n{serial}"
@@ -82,7 +49,7 @@ fn same_on_any_thread_count(scene: &Scene) -> Outcome {
 #[test]
 fn fracturing_case_is_bit_identical_on_1_2_and_4_threads() {
     let _one = ONE_AT_A_TIME.lock();
-    let mut s = conforming(0.6);
+    let mut s = conforming(Scene::paper(0.6));
     s.mesh.density = 3.0;
     s.strength.curve = solver::strength::SizeStrength::Constant;
     s.run.end_time = 0.03;
@@ -105,16 +72,7 @@ fn fracturing_case_is_bit_identical_on_1_2_and_4_threads() {
 #[test]
 fn plastic_and_averaged_cases_are_bit_identical_on_1_2_and_4_threads() {
     let _one = ONE_AT_A_TIME.lock();
-    let mut s = conforming(1.0);
-    s.model.failure = false;
-    s.plastic.mode = Mode::RateIndependent;
-    s.plastic.softening = false;
-    s.layer.thickness = 10.0;
-    s.layer.half_width = 10.0;
-    s.mesh.density = 4.0;
-    s.numerics.damping = Damping::Local { alpha: 0.8 };
-    s.indenter.velocity = 1.0;
-    s.run.collapse_fraction = 0.0;
+    let mut s = plastic_punch(conforming(Scene::paper(1.0)));
     s.run.end_time = 0.02;
     s.run.output_interval = 0.002;
     let out = same_on_any_thread_count(&s);
@@ -122,7 +80,7 @@ fn plastic_and_averaged_cases_are_bit_identical_on_1_2_and_4_threads() {
     eprintln!("plastic: dissipation {:.3e} J/m", last.plastic);
     assert!(last.plastic > 0.0, "{last:?}");
 
-    let mut s = conforming(0.2);
+    let mut s = conforming(Scene::paper(0.2));
     s.mesh.density = 5.0;
     s.failure.averaging_length = 0.1;
     s.strength.measure = solver::strength::SizeMeasure::Contact;
