@@ -4,6 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+// The crate's FNV-1a, so the fingerprint and the case hashes share one implementation.
+#[allow(dead_code)]
+#[path = "src/hash.rs"]
+mod hash;
+
 fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
@@ -26,7 +31,7 @@ fn main() {
     files(&solver.join("src"), &mut paths);
     paths.sort();
     paths.insert(0, solver.join("Cargo.toml"));
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = hash::OFFSET;
     let mut any = false;
     for p in &paths {
         let Ok(bytes) = std::fs::read(p) else {
@@ -38,8 +43,8 @@ fn main() {
             .unwrap_or(p)
             .to_string_lossy()
             .into_owned();
-        for b in rel.bytes().chain([0]).chain(bytes).chain([0]) {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        for piece in [rel.as_bytes(), &[0], &bytes, &[0]] {
+            h = hash::fnv1a_extend(h, piece);
         }
     }
     let fingerprint = if any {

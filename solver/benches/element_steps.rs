@@ -81,10 +81,10 @@ fn bonded_block(bencher: divan::Bencher, n: usize) {
     time_steps(bencher, &mut sys, "benchmark block");
 }
 
-/// The paper's scene at mesh density `density` (853, 1822 and 5005 elements).
+/// The paper's scene on bonded squares at mesh density `density` (853, 1822 and 5005 elements).
 #[divan::bench(args = [5.0, 10.0, 20.0], sample_count = 10)]
 fn paper_scene(bencher: divan::Bencher, density: f64) {
-    let mut scene = Scene::paper(1.0);
+    let mut scene = Scene::paper(1.0).bonded_squares();
     scene.mesh.density = density;
     let mut sim = match Simulation::new(&scene) {
         Ok(s) => s,
@@ -106,8 +106,10 @@ fn punch(bencher: divan::Bencher, density: f64, cells: Cells) {
     scene.layer.thickness = 10.0;
     scene.layer.half_width = 10.0;
     scene.mesh.density = density;
-    scene.mesh.cells = cells;
-    if cells != Cells::Squares {
+    if cells == Cells::Squares {
+        scene = scene.bonded_squares();
+    } else {
+        scene.mesh.cells = cells;
         scene.mesh.jitter = 0.2;
         scene.numerics.strain = StrainMeasure::Log;
     }
@@ -140,9 +142,9 @@ fn plastic_punch_mixed(bencher: divan::Bencher, density: f64) {
     punch(bencher, density, Cells::Mixed);
 }
 
-/// The paper's scene with a pre-broken fine zone, contact by `method`.
+/// The paper's scene on bonded squares with a pre-broken fine zone, contact by `method`.
 fn fragmenting_scene(bencher: divan::Bencher, method: ContactMethod) {
-    let mut scene = Scene::paper(1.0);
+    let mut scene = Scene::paper(1.0).bonded_squares();
     scene.mesh.density = 10.0;
     scene.contact.method = method;
     let mut sim = match Simulation::new(&scene) {

@@ -45,13 +45,14 @@ pub enum StrainMeasure {
     /// Logarithmic (Hencky) strain `ln U`. Its trace is `ln det F`, so plastic flow that
     /// conserves volume does so at any strain, and the elastic energy `½ εe : C : εe` of
     /// `εe = ln U − εp` is exact hyperelasticity for elastic runs. Use it with plastic flow.
+    /// The default.
+    #[default]
     Log,
-    /// Biot strain `U − I` (default, so that results computed before `log` existed stand): the
+    /// Biot strain `U − I` (the default before the conforming continuum became the default): the
     /// small-strain measure, cheaper by two logarithms per element. Under
     /// large plastic shear it compacts: a simple shear γ has `tr(U − I) ≈ γ²/4`, which isochoric
     /// plastic flow leaves as elastic strain, so strongly sheared elements lose area (5% at an
     /// equivalent plastic strain of 0.2–0.4 under the Tresca punch) and limit loads fall.
-    #[default]
     Biot,
 }
 
@@ -74,7 +75,7 @@ pub struct IntegratorParams {
     /// Steps between energy evaluations and health checks (default: 10). The ledger stays exact:
     /// work and dissipation accumulate every step; stored and kinetic energy are state functions.
     pub energy_interval: u64,
-    /// The strain measure of the element law (default: `biot`).
+    /// The strain measure of the element law (default: `log`).
     pub strain: StrainMeasure,
     /// Divergence test: the run is reported diverged when the energy ledger's relative balance
     /// error exceeds this, − (default: 1: the balance is off by the largest energy seen; the
@@ -98,7 +99,7 @@ impl Default for IntegratorParams {
             time_step: None,
             divergence_growth: 10.0,
             energy_interval: 10,
-            strain: StrainMeasure::Biot,
+            strain: StrainMeasure::Log,
             balance_limit: 1.0,
             track_distortion: false,
         }

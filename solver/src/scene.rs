@@ -81,21 +81,22 @@ pub struct MeshSpec {
     pub fine_zone: Real,
     /// Growth of the element size with distance from the fine zone, − (default: 0.25).
     pub grading: Real,
-    /// The elements made from each quadtree cell (default: `squares`).
+    /// The elements made from each quadtree cell (default: `mixed`).
     pub cells: Cells,
     /// For `crossed` and `mixed` cells: each fan vertex is moved from the cell's vertex mean,
     /// pseudo-randomly but reproducibly, by up to this fraction of the cell's side, so that not
-    /// every triangle edge lies at 0°, 45° or 90° ([`crate::Mesh::fanned_jittered`]; default: 0;
-    /// at most 0.25).
+    /// every triangle edge lies at 0°, 45° or 90° ([`crate::Mesh::fanned_jittered`]; default: 0.2;
+    /// at most 0.25; ignored by squares).
     pub jitter: Real,
     /// Extra refinement levels at the indenter's edge, where a plastic mechanism's velocity field
     /// and the contact pressure are singular: elements there are `h_f / 2^k`, graded back to
     /// `h_f` ([`QuadtreeSpec::corner_levels`]; default: 0; at most 4). The stable step shrinks
     /// with the smallest element.
     pub corner_levels: u32,
-    /// How intact material holds together (default: `bonded`): each element its own body joined
-    /// to its neighbours by penalty bonds, or one conforming mesh with shared nodes (needs
-    /// triangles: `cells = "crossed"` or `"mixed"`).
+    /// How intact material holds together (default: `conforming`): one conforming mesh with
+    /// shared nodes (needs triangles: `cells = "crossed"` or `"mixed"`), or each element its own
+    /// body joined to its neighbours by penalty bonds (`bonded`, the only one that takes
+    /// `cells = "squares"`).
     pub continuum: Continuum,
 }
 
@@ -106,13 +107,14 @@ pub enum Continuum {
     /// Every element is its own affine body, joined to its neighbours along each shared edge by
     /// a penalty bond (`bond.penalty_factor`): the DECICE / FDEM discretisation. The bonds'
     /// compliance softens the layer (about 4% at 50 E) and their stiffness sets the stable step,
-    /// about 0.09 h/c_p for squares and 0.02 h/c_p for crossed triangles.
-    #[default]
+    /// about 0.09 h/c_p for squares and 0.02 h/c_p for crossed triangles. A named option for the
+    /// studies that compare it: on squares it locks under plastic flow (`limit-load`).
     Bonded,
-    /// One conforming mesh of constant-strain triangles sharing their nodes, with lumped nodal
-    /// masses ([`crate::nodes`]): no penalty in intact material, so the step is the triangles'
-    /// own. A mesh line that fails is opened by duplicating its nodes; its faces then interact
+    /// The default. One conforming mesh of constant-strain triangles sharing their nodes, with
+    /// lumped nodal masses ([`crate::nodes`]): no penalty in intact material, so the step is the
+    /// triangles' own. A mesh line that fails is opened by duplicating its nodes; its faces then interact
     /// by contact. Supports are nodal constraints.
+    #[default]
     Conforming,
 }
 
@@ -122,10 +124,10 @@ impl Default for MeshSpec {
             density: 10.0,
             fine_zone: 3.0,
             grading: 0.25,
-            cells: Cells::Squares,
-            jitter: 0.0,
+            cells: Cells::Mixed,
+            jitter: 0.2,
             corner_levels: 0,
-            continuum: Continuum::Bonded,
+            continuum: Continuum::Conforming,
         }
     }
 }
@@ -135,8 +137,8 @@ impl Default for MeshSpec {
 #[serde(rename_all = "lowercase")]
 pub enum Cells {
     /// One element per cell: a square, or a pentagon where a finer neighbour leaves a hanging
-    /// vertex.
-    #[default]
+    /// vertex. Only on the bonded continuum; locks under plastic flow (`limit-load`: the
+    /// pressure is still rising at several times Prandtl's).
     Squares,
     /// Each cell fanned from its vertex mean into triangles ([`crate::Mesh::fanned`]): four
     /// crossed triangles per square, five per pentagon.
@@ -144,7 +146,9 @@ pub enum Cells {
     /// Crossed triangles with the mixed discretisation of Marti & Cundall (1982): the triangles
     /// of a cell share the cell's mean volumetric strain, mean pressure and mean plastic
     /// volumetric strain, each keeps its own deviatoric strain ([`crate::Elements::set_cells`]).
-    /// A crack through a cell or a split dissolves it.
+    /// A crack through a cell or a split dissolves it. The default: it forms the classical
+    /// collapse mechanisms (`solver/tests/bearing.rs`).
+    #[default]
     Mixed,
 }
 
@@ -238,7 +242,9 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The paper's example with indenter width `b` (1.0, 0.6 or 0.2 m).
+    /// The paper's example with indenter width `b` (1.0, 0.6 or 0.2 m), on the default continuum
+    /// (mixed crossed triangles on one conforming mesh; the paper's own discretisation, bonded
+    /// blocks, is [`Scene::bonded_squares`]).
     pub fn paper(width: Real) -> Self {
         let mut s = Self::default();
         s.indenter.width = width;
@@ -265,6 +271,18 @@ impl Scene {
             friction_rad: self.plastic.friction_deg.to_radians(),
             tension: self.plastic.tension,
         }
+    }
+
+    /// This scene on the project's first discretisation, kept as a named option for the tests
+    /// and studies that compare it: squares on the bonded continuum with Biot strain (every
+    /// element its own body, penalty bonds on every mesh line, no jitter). It locks under plastic
+    /// flow (`limit-load`) and its step is set by the bonds, about 0.09 h/c_p.
+    pub fn bonded_squares(mut self) -> Self {
+        self.mesh.cells = Cells::Squares;
+        self.mesh.continuum = Continuum::Bonded;
+        self.mesh.jitter = 0.0;
+        self.numerics.strain = crate::integrator::StrainMeasure::Biot;
+        self
     }
 
     /// An elastic variant of this scene: no plasticity, no failure.
@@ -377,9 +395,9 @@ impl Scene {
         )?;
         if self.mesh.continuum == Continuum::Conforming && self.mesh.cells == Cells::Squares {
             return Err(InvalidField {
-                field: "mesh.continuum".into(),
+                field: "mesh.cells".into(),
                 value: Real::NAN,
-                expected: "mesh.cells = \"crossed\" or \"mixed\" with continuum = \"conforming\" (it needs triangles)",
+                expected: "\"crossed\" or \"mixed\" on the conforming continuum (the default; it needs triangles); squares need mesh.continuum = \"bonded\"",
             });
         }
         self.numerics.validate().map_err(|e| e.within("numerics"))?;

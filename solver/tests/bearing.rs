@@ -55,7 +55,7 @@ fn prandtl(c: f64, phi_deg: f64) -> f64 {
 /// The quasi-static punch scene at mesh `density`, indenter speed `velocity` (m/s), run to
 /// `penetration` (m), history every 2 mm of penetration.
 fn scene(density: f64, velocity: f64, penetration: f64) -> Scene {
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.model.failure = false;
     s.model.plasticity = true;
     s.plastic.mode = Mode::RateIndependent;

@@ -10,7 +10,8 @@ use solver::element::FIX_Y;
 use solver::math::{Mat2, Real, Vec2, mat2, vec2};
 use solver::mesh;
 use solver::{
-    BondParams, Damping, Halt, IntegratorParams, Scene, Simulation, Status, Support, System,
+    BondParams, Damping, Halt, IntegratorParams, Scene, Simulation, Status, StrainMeasure, Support,
+    System,
 };
 
 mod common;
@@ -45,8 +46,11 @@ fn patch_test_uniform_stress_on_shared_nodes() {
         ("graded", graded.fanned(), (3.0, 2.0)),
         ("hanging", irregular.fanned_jittered(0.2), (3.0, 2.0)),
     ] {
+        // Biot strain: its corotated stress is the applied one exactly; the logarithmic
+        // strain's stress measure differs from it at O(ε) = 1e-4 here.
         let integ = IntegratorParams {
             damping: Damping::Local { alpha: 0.8 },
+            strain: StrainMeasure::Biot,
             ..IntegratorParams::default()
         };
         let mut sys = conforming(&mesh, integ);
@@ -334,7 +338,11 @@ fn conforming_step_for_every_width_and_density() {
 #[test]
 fn affine_nodes_place_elements_exactly() {
     let mesh = mesh::irregular_hanging(Vec2::zeros(), 0.5, 4, 3).fanned_jittered(0.25);
-    let mut sys = conforming(&mesh, IntegratorParams::default());
+    let biot = IntegratorParams {
+        strain: StrainMeasure::Biot,
+        ..IntegratorParams::default()
+    };
+    let mut sys = conforming(&mesh, biot);
     let b = mat2(1.002, 3e-4, -1e-4, 0.999);
     displace(&mut sys, |x| vec2(0.01, -0.02) + (b - Mat2::identity()) * x);
     sys.compute_forces();
@@ -609,12 +617,38 @@ fn paper_scene_conforming_elastic_run_closes_energy_balance() {
     }
 }
 
-/// A conforming continuum needs triangles: `mesh.continuum = "conforming"` with square cells is
-/// refused, naming `mesh.continuum`.
+/// A conforming continuum needs triangles: square cells on the default (conforming) continuum are
+/// refused, naming `mesh.cells` and saying that squares need the bonded continuum; squares on the
+/// bonded continuum are accepted.
 #[test]
 fn conforming_squares_are_refused() {
     let mut scene = Scene::paper(1.0);
-    scene.mesh.continuum = solver::Continuum::Conforming;
+    scene.mesh.cells = solver::Cells::Squares;
     let err = scene.validate().unwrap_err();
-    assert_eq!(err.field, "mesh.continuum", "{err}");
+    assert_eq!(err.field, "mesh.cells", "{err}");
+    assert!(err.to_string().contains("bonded"), "{err}");
+    scene.mesh.continuum = solver::Continuum::Bonded;
+    scene.validate().unwrap();
+}
+
+/// Claim: a scene with no `[mesh]` or `[numerics]` keys, and every `paper-b*` preset, is the
+/// continuum that flows: mixed crossed triangles with fan vertices jittered by 0.2 on one conforming
+/// mesh, logarithmic strain (the calibrated preset's continuum); `bonded_squares` gives back the
+/// locking option. Exact equality of the enum fields.
+#[test]
+fn the_default_scene_is_the_conforming_mixed_continuum() {
+    let mut scenes = vec![Scene::default()];
+    scenes.extend(Scene::PRESETS.iter().map(|p| Scene::preset(p).unwrap()));
+    for s in &scenes {
+        assert_eq!(s.mesh.continuum, solver::Continuum::Conforming);
+        assert_eq!(s.mesh.cells, solver::Cells::Mixed);
+        assert_eq!(s.mesh.jitter, 0.2);
+        assert_eq!(s.numerics.strain, StrainMeasure::Log);
+        s.validate().unwrap();
+    }
+    let old = Scene::default().bonded_squares();
+    assert_eq!(old.mesh.continuum, solver::Continuum::Bonded);
+    assert_eq!(old.mesh.cells, solver::Cells::Squares);
+    assert_eq!(old.numerics.strain, StrainMeasure::Biot);
+    old.validate().unwrap();
 }

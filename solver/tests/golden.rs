@@ -64,12 +64,13 @@ fn check(name: &str, got: &str) {
     );
 }
 
-/// Claim: the nine scenes on the bonded continuum (the scene default) end exactly as committed.
+/// Claim: the nine scenes on bonded squares (the scene default before the conforming continuum)
+/// end exactly as committed.
 /// Reference: `snapshots/golden_bonded.txt`; tolerance: none (bit-identical).
 #[test]
 fn bonded_scenes_end_as_committed() {
     let mut scenes: Vec<(&str, Scene)> = Vec::new();
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.layer.thickness = 15.0;
     s.layer.half_width = 15.0;
     s.mesh.density = 3.0;
@@ -77,26 +78,26 @@ fn bonded_scenes_end_as_committed() {
     s.run.output_interval = 0.0005;
     s.run.frames = vec![0.0025, 0.005];
     scenes.push(("smoke", s));
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.mesh.density = 5.0;
     s.run.end_time = 0.08;
     scenes.push(("paper1-d5", s));
-    let mut s = Scene::paper(0.6).elastic();
+    let mut s = Scene::paper(0.6).bonded_squares().elastic();
     s.mesh.density = 4.0;
     s.run.end_time = 0.02;
     scenes.push(("elastic", s));
-    let mut s = plastic_punch(Scene::paper(1.0));
+    let mut s = plastic_punch(Scene::paper(1.0).bonded_squares());
     s.run.end_time = 0.02;
     s.run.output_interval = 0.002;
     scenes.push(("bearing", s));
-    let mut s = Scene::paper(0.2);
+    let mut s = Scene::paper(0.2).bonded_squares();
     s.mesh.density = 5.0;
     s.run.end_time = 0.05;
     s.strength.measure = SizeMeasure::Fragment;
     s.failure.mesh_line = MeshLine::MohrCoulomb;
     s.numerics.damping = Damping::MassProportional { alpha: 200.0 };
     scenes.push(("fragment-mc-mass", s));
-    let mut s = Scene::paper(0.6);
+    let mut s = Scene::paper(0.6).bonded_squares();
     s.mesh.density = 4.0;
     s.run.end_time = 0.06;
     s.numerics.mass_scaling = 4.0;
@@ -105,17 +106,17 @@ fn bonded_scenes_end_as_committed() {
     s.plastic.fluidity = 1.0;
     s.plastic.residual_fluidity = 1.0;
     scenes.push(("mass4-power", s));
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.mesh.density = 3.0;
     s.run.end_time = 0.02;
     s.numerics.safety_factor = 1.5;
     scenes.push(("diverge", s));
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.mesh.density = 3.0;
     s.run.end_time = 0.01;
     s.contact.normal_stiffness = 1e13;
     scenes.push(("contact-stiff", s));
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.mesh.density = 4.0;
     s.run.end_time = 0.15;
     s.numerics.damping = Damping::Local { alpha: 0.5 };

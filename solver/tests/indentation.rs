@@ -12,11 +12,12 @@ use solver::{Cells, Continuum, Scene, Simulation, Status, StrainMeasure};
 use std::f64::consts::FRAC_2_PI;
 use std::sync::OnceLock;
 
-/// The paper's B = 1 m indenter on a reduced layer `side × side` (m), at the given mesh density.
+/// The paper's B = 1 m indenter on a reduced layer `side × side` (m) of bonded squares
+/// ([`Scene::bonded_squares`]), at the given mesh density.
 /// With the default fine zone (3 b = 1.5 m) the mesh under and around the indenter is the paper's;
 /// only the graded far field is smaller, and elastic waves cross it in a couple of milliseconds.
 fn small_layer(side: Real, density: Real) -> Scene {
-    let mut scene = Scene::paper(1.0).elastic();
+    let mut scene = Scene::paper(1.0).bonded_squares().elastic();
     scene.layer.thickness = side;
     scene.layer.half_width = side;
     scene.mesh.density = density;
@@ -41,7 +42,8 @@ fn row_values(r: &HistoryRow) -> [Real; 12] {
     ]
 }
 
-/// Undamped elastic run of the paper's scene (B = 1 m, H = W = 60 m, density 10) for 0.05 s
+/// Undamped elastic run of the paper's scene (B = 1 m, H = W = 60 m, density 10) on bonded squares
+/// (`conforming.rs` has the conforming continuum's) for 0.05 s
 /// (5 mm of penetration, about 35k steps). Claims: the run finishes (status `Finished`, last row at
 /// the end time) with every history value finite and a positive indenter force; the relative
 /// energy-balance error `|K + U + contact + D + friction − W − E₀| / max energy` is below 2% at every
@@ -51,7 +53,7 @@ fn row_values(r: &HistoryRow) -> [Real; 12] {
 /// smooth penalty indenter neither creates nor destroys more than 1% of the work it does.
 #[test]
 fn paper_scene_elastic_run_closes_energy_balance() {
-    let mut scene = Scene::paper(1.0).elastic();
+    let mut scene = Scene::paper(1.0).bonded_squares().elastic();
     scene.run.end_time = 0.05;
     let mut sim = Simulation::new(&scene).unwrap();
     let out = sim.run(&mut Silent);
@@ -351,7 +353,7 @@ fn layer_runs() -> &'static [LayerRun] {
 
 /// Mesh convergence of the elastic force–penetration response: the secant stiffness k = F/d at
 /// d = 2 mm (t = 0.02 s; F/d removes the < v·dt differences in penetration between the meshes) on
-/// the 5 m layer at densities 5, 10, 20 (the domain is reduced from the paper's 60 m so that density
+/// bonded squares on the 5 m layer at densities 5, 10, 20 (the domain is reduced from the paper's 60 m so that density
 /// 20 fits in the test suite; the same domain for all three). Claims: the differences shrink,
 /// |k10 − k5| > |k20 − k10| (the observed order log2 of their ratio is printed, with the Richardson
 /// extrapolation), and the finest difference |k20 − k10| / k20 is below M/(M + p_b) = 3.1%, the
@@ -360,7 +362,7 @@ fn layer_runs() -> &'static [LayerRun] {
 /// must change the answer by less than the penalty model does.
 #[test]
 fn elastic_force_penetration_converges_with_mesh() {
-    let scene = Scene::paper(1.0).elastic();
+    let scene = Scene::paper(1.0).bonded_squares().elastic();
     let m = scene.material.p_wave_modulus();
     let pb = scene.bond.penalty_factor * scene.material.young;
     force_penetration_converges(layer_runs(), m / (m + pb), false);

@@ -1,4 +1,4 @@
-//! Where explicit integration fails, on the `stability` study's scene: the paper's B = 1 m
+//! Where explicit integration fails on bonded squares: the paper's B = 1 m
 //! indentation of a 15 m layer at mesh density 4 (516 elements), 20 ms, with fracture on and the
 //! collapse rule off, so a blow-up shows as divergence.
 //!
@@ -15,7 +15,7 @@
 use solver::{Damping, Scene, Simulation, Status, observer::Silent};
 
 fn scene(safety: f64, penalty: f64, damping: Damping) -> Scene {
-    let mut s = Scene::paper(1.0);
+    let mut s = Scene::paper(1.0).bonded_squares();
     s.layer.thickness = 15.0;
     s.layer.half_width = 15.0;
     s.mesh.density = 4.0;

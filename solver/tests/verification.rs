@@ -7,7 +7,7 @@
 use solver::element::{FIX_X, FIX_Y};
 use solver::math::{Mat2, Real, Vec2, mat2, rotation, vec2};
 use solver::mesh;
-use solver::{BondParams, Damping, Halt, IntegratorParams, Status, Support, System};
+use solver::{BondParams, Damping, Halt, IntegratorParams, Status, StrainMeasure, Support, System};
 
 mod common;
 use common::{ICE, on_x, on_y, relative, relax, worst_energy_drift};
@@ -23,7 +23,11 @@ fn system(mesh: &solver::Mesh, bond: BondParams, integ: IntegratorParams) -> Sys
 #[test]
 fn affine_field_gives_zero_gaps_and_exact_stress() {
     let mesh = mesh::irregular_hanging(vec2(0.3, -0.2), 0.5, 7, 5);
-    let mut sys = system(&mesh, BondParams::default(), IntegratorParams::default());
+    let biot = IntegratorParams {
+        strain: StrainMeasure::Biot,
+        ..IntegratorParams::default()
+    };
+    let mut sys = system(&mesh, BondParams::default(), biot);
     let strain = mat2(2e-4, -7e-5, -7e-5, -1.3e-4);
     let rot = rotation(0.4);
     let b = rot * (Mat2::identity() + strain);
@@ -70,8 +74,11 @@ fn patch_test_uniform_stress_and_bond_openings() {
     let xs = [0.0, 0.3, 1.0, 1.2, 2.0, 3.0];
     let ys = [0.0, 0.5, 0.6, 1.4, 2.0];
     let mesh = mesh::graded_rectangles(&xs, &ys);
+    // Biot strain, whose corotated stress is the applied one exactly (the logarithmic strain's
+    // stress measure differs from it at O(ε) = 1e-4 here).
     let integ = IntegratorParams {
         damping: Damping::Local { alpha: 0.8 },
+        strain: StrainMeasure::Biot,
         ..IntegratorParams::default()
     };
     let mut sys = system(&mesh, BondParams::default(), integ);

@@ -277,10 +277,12 @@ mod tests {
     use super::*;
 
     /// The estimate leaves out the 2:1 balancing only, so it never exceeds the element count of
-    /// the mesh the solver builds. On the paper's 60 m layer it is within 2% of it at several
-    /// densities and widths (measured: exact at density 3, 7.5 and 32, 1.4% low at density 10),
-    /// with and without extra levels at the indenter's edge (1 to 3); on a small layer whose clipped slivers at the far sides force balancing it is within
-    /// a factor 1.5 (measured: 531 against 762).
+    /// the mesh the solver builds. On squares (one element a cell) on the paper's 60 m layer it is
+    /// within 2% of it at several densities and widths (measured: exact at density 3, 7.5 and 32,
+    /// 1.4% low at density 10), with and without extra levels at the indenter's edge (1 to 3); on
+    /// a small layer whose clipped slivers at the far sides force balancing it is within a factor
+    /// 1.5 (measured: 531 against 762). On the default mixed cells (4 triangles a square, 5 a
+    /// pentagon) it is at most the fanned mesh's count and within 10% of it.
     #[test]
     fn estimate_matches_the_mesh() {
         let mut scenes = Vec::new();
@@ -291,26 +293,27 @@ mod tests {
             (0.6, 7.5),
             (1.0, 32.0),
         ] {
-            let mut s = Scene::default();
+            let mut s = Scene::default().bonded_squares();
             s.indenter.width = width;
             s.mesh.density = density;
             scenes.push(s);
         }
         // Extra levels at the indenter's edge.
         for (density, levels) in [(4.0, 1), (8.0, 2), (10.0, 3)] {
-            let mut s = Scene::default();
+            let mut s = Scene::default().bonded_squares();
             s.mesh.density = density;
             s.mesh.corner_levels = levels;
             scenes.push(s);
         }
         let paper = scenes.len();
-        let mut small = Scene::default();
+        let mut small = Scene::default().bonded_squares();
         small.layer.thickness = 15.0;
         small.layer.half_width = 13.3;
         small.mesh.density = 3.7;
         scenes.push(small);
         for (k, s) in scenes.into_iter().enumerate() {
-            let real = solver::mesh::quadtree_layer(&s.quadtree()).len() as f64;
+            let cells = solver::mesh::quadtree_layer(&s.quadtree());
+            let real = cells.len() as f64;
             let est = estimate_elements(&s) as f64;
             let tolerance = if k < paper { 0.98 } else { 1.0 / 1.5 };
             assert!(
@@ -319,6 +322,20 @@ mod tests {
                 s.indenter.width,
                 s.mesh.density
             );
+            if k < paper {
+                let mut mixed = s.clone();
+                mixed.mesh = Scene::default().mesh;
+                mixed.mesh.density = s.mesh.density;
+                mixed.mesh.corner_levels = s.mesh.corner_levels;
+                let fanned = cells.fanned().len() as f64;
+                let est = estimate_elements(&mixed) as f64;
+                assert!(
+                    est <= fanned && est >= 0.9 * fanned,
+                    "mixed, width {} density {}: estimate {est}, mesh {fanned}",
+                    s.indenter.width,
+                    s.mesh.density
+                );
+            }
         }
     }
 

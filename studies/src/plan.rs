@@ -123,6 +123,9 @@ pub struct Manifest {
     pub solver_version: String,
     /// Frames in every case (`--frames`).
     pub frames: bool,
+    /// Their times, s (`--frames 0.1,0.2`; empty: each scene's own).
+    #[serde(default)]
+    pub frame_times: Vec<f64>,
     /// A final frame in every case (the report draws frames).
     pub final_frame: bool,
     /// The cases, in expansion order.
@@ -174,6 +177,7 @@ impl Manifest {
             origin: study.origin.clone(),
             solver_version: crate::case_dir::SOLVER_VERSION.to_string(),
             frames: options.frames,
+            frame_times: options.frame_times.clone(),
             final_frame: options.final_frame,
             cases: cases
                 .iter()

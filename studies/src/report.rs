@@ -57,6 +57,8 @@ pub fn render(
     let mut svgs = Vec::new();
     let mut values = Vec::new();
     header(&mut md, study, df, command)?;
+    let _ = writeln!(md, "{}", discretisations(study));
+    finish_header(&mut md, study, df)?;
     let cx = FigureContext {
         study,
         df,
@@ -171,7 +173,62 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
         "| compute | {steps:.3e} element-steps, {wall:.1} s summed over cases |"
     );
     let _ = writeln!(md, "| solver | `{}` |", crate::case_dir::SOLVER_VERSION);
-    let _ = writeln!(md, "| reproduce | `{command}` |");
+    let _ = write!(md, "| reproduce | `{command}` |");
+    Ok(())
+}
+
+/// The header's row naming the discretisation each case's resolved scene runs on (continuum,
+/// cells, strain measure), with how many cases run on each, in order of first appearance. The
+/// scenes are the study's expansion (cheap, and the same whether or not its cases ran).
+pub fn discretisations(study: &StudyDef) -> String {
+    let Ok(cases) = study.expand() else {
+        return String::new();
+    };
+    let mut seen: Vec<(String, usize)> = Vec::new();
+    for c in &cases {
+        let s = &c.scene;
+        let name = match (s.mesh.continuum, s.mesh.cells) {
+            (solver::Continuum::Conforming, cells) => {
+                format!("{} triangles on one conforming mesh", cells_name(cells))
+            }
+            (solver::Continuum::Bonded, solver::Cells::Squares) => {
+                "squares joined by penalty bonds".to_string()
+            }
+            (solver::Continuum::Bonded, cells) => {
+                format!("{} triangles joined by penalty bonds", cells_name(cells))
+            }
+        };
+        let strain = match s.numerics.strain {
+            solver::StrainMeasure::Log => "logarithmic strain",
+            solver::StrainMeasure::Biot => "Biot strain",
+        };
+        let name = format!("{name}, {strain}");
+        match seen.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, k)) => *k += 1,
+            None => seen.push((name, 1)),
+        }
+    }
+    let text = if let [(only, _)] = seen.as_slice() {
+        format!("{only} (every case)")
+    } else {
+        seen.iter()
+            .map(|(n, k)| format!("{n} ({k} cases)"))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    format!("\n| discretisation | {text} |")
+}
+
+fn cells_name(cells: solver::Cells) -> &'static str {
+    match cells {
+        solver::Cells::Mixed => "mixed crossed",
+        solver::Cells::Crossed => "crossed",
+        solver::Cells::Squares => "square",
+    }
+}
+
+/// The results table under the header, its notes and the cases that stopped early.
+fn finish_header(md: &mut String, study: &StudyDef, df: &DataFrame) -> Result<()> {
     let _ = writeln!(md, "\n## Results\n");
     let short = study.short_names();
     let mut cols: Vec<(&str, &str, Fmt)> = vec![("id", "case", Fmt::Code)];

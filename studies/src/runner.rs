@@ -42,8 +42,12 @@ pub struct RunOptions {
     pub threads: usize,
     /// Recompute cached cases too.
     pub force: bool,
-    /// Take frames (at the scene's `run.frames`, or at half and the full end time if it has none).
+    /// Take frames (at `frame_times`, else at the scene's `run.frames`, or at half and the full
+    /// end time if it has none).
     pub frames: bool,
+    /// Frame times for every case, s (`--frames 0.1,0.2`; empty: the scene's). Frames are not
+    /// results: they never change a case's hash.
+    pub frame_times: Vec<f64>,
     /// Progress display.
     pub progress: Progress,
     /// Take a frame where each case stopped (`frames/frame_final.*`; default: true when the
@@ -58,6 +62,7 @@ impl Default for RunOptions {
             threads: 1,
             force: false,
             frames: false,
+            frame_times: Vec::new(),
             progress: Progress::Quiet,
             final_frame: false,
         }
@@ -154,10 +159,13 @@ impl StudyRun {
     }
 }
 
-/// The scene as run: with default frame times when frames are asked for and the scene has none.
-fn scene_to_run(spec: &CaseSpec, frames: bool) -> solver::Scene {
+/// The scene as run: with the options' frame times, or default ones when frames are asked for
+/// and the scene has none.
+fn scene_to_run(spec: &CaseSpec, options: &RunOptions) -> solver::Scene {
     let mut scene = spec.scene.clone();
-    if frames && scene.run.frames.is_empty() {
+    if options.frames && !options.frame_times.is_empty() {
+        scene.run.frames = options.frame_times.clone();
+    } else if options.frames && scene.run.frames.is_empty() {
         scene.run.frames = vec![0.5 * scene.run.end_time, scene.run.end_time];
     }
     scene
@@ -173,7 +181,7 @@ pub fn cached(cases: &[CaseSpec], out: &Path, options: &RunOptions) -> Vec<bool>
     cases
         .iter()
         .map(|spec| {
-            let frames = scene_to_run(spec, options.frames).run.frames;
+            let frames = scene_to_run(spec, options).run.frames;
             CaseDir::of(out, spec)
                 .cached(spec, &frames, options.final_frame)
                 .is_some()
@@ -207,7 +215,7 @@ pub fn run_cases(
     let mut todo = Vec::new();
     for (k, spec) in cases.iter().enumerate() {
         let dir = CaseDir::of(out, spec);
-        let frames = scene_to_run(spec, options.frames).run.frames;
+        let frames = scene_to_run(spec, options).run.frames;
         match (!options.force)
             .then(|| dir.cached(spec, &frames, options.final_frame))
             .flatten()
@@ -296,7 +304,7 @@ fn run_one(
     display: &Display,
 ) -> CaseResult {
     let dir = CaseDir::of(out, spec);
-    let scene = scene_to_run(spec, options.frames);
+    let scene = scene_to_run(spec, options);
     let case_options = CaseOptions {
         meta: Some(CaseMeta {
             study: study.to_string(),

@@ -268,11 +268,22 @@ impl StudyDef {
         })?;
         let base = match &raw.preset {
             None => Scene::default(),
-            Some(p) => crate::presets::preset(p).ok_or_else(|| StudyError::UnknownPreset {
-                preset: p.clone(),
-                file: file.clone(),
-                expected: crate::presets::PRESETS.join(", "),
-            })?,
+            Some(p) => match crate::presets::preset(p) {
+                Ok(Some(scene)) => scene,
+                Ok(None) => {
+                    return Err(StudyError::UnknownPreset {
+                        preset: p.clone(),
+                        file: file.clone(),
+                        expected: crate::presets::PRESETS.join(", "),
+                    });
+                }
+                Err(e) => {
+                    return Err(StudyError::Parse {
+                        file: file.clone(),
+                        message: format!("preset `{p}`: {e}"),
+                    });
+                }
+            },
         };
         let mut base_table = Table::try_from(&base).map_err(|e| StudyError::Parse {
             file: file.clone(),

@@ -200,8 +200,10 @@ fn user_study_writes_cases_and_report_and_reruns_from_cache() {
     assert!(stdout.contains("(0 computed, 2 cached)"), "{stdout}");
 }
 
-/// A study with a case above the critical time step (1.5 times) exits 1 (some cases failed),
-/// but still writes its report.
+/// A study with a case far above the critical time step (3 times) exits 1 (some cases failed),
+/// but still writes its report. (At 1.5 times, on the default conforming continuum, the blow-up
+/// over-stresses an element into the paper's minimum-size stop before the energy has grown
+/// tenfold: `stability` maps where each outcome occurs.)
 #[test]
 fn diverged_case_gives_exit_code_1() {
     let dir = tempdir("diverged");
@@ -209,7 +211,7 @@ fn diverged_case_gives_exit_code_1() {
         .replace("end_time = 0.003", "end_time = 0.01")
         .replace(
             "indenter.width = [1.0, 0.6]",
-            "numerics.safety_factor = [0.8, 1.5]",
+            "numerics.safety_factor = [0.8, 3.0]",
         );
     let path = scene_file(&dir, "unstable.toml", &text);
     let out = dir.join("out");
@@ -310,4 +312,66 @@ fn run_set_changes_the_scene_and_refuses_bad_keys() {
     let (code, _, err) = indent(&["run", "--threads", "0", "--quiet"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--threads"), "{err}");
+}
+
+/// `--frames` means the same on `study` and `run`: with times, frames at those times in every
+/// case; alone, at half and the full end time (these scenes have no `run.frames`); a negative
+/// time is exit 2 with one line naming `--frames`. (The stems compared leave out the last digit:
+/// a frame is named by the time of the step that takes it, 1e-5 s after the time asked here.)
+#[test]
+fn frames_mean_the_same_on_study_and_run() {
+    let dir = tempdir("frames");
+    let stems = |frames: &Path| -> Vec<String> {
+        let mut s: Vec<String> = std::fs::read_dir(frames)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+            .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+            .filter(|s| s != "frame_final" && !s.ends_with("_stress"))
+            .map(|s| s[..s.len() - 1].to_string())
+            .collect();
+        s.sort();
+        s
+    };
+    let path = scene_file(&dir, "mine.toml", USER_STUDY);
+    let out = dir.join("study");
+    let o = out.to_str().unwrap();
+    let (code, _, err) = indent(&[
+        "study",
+        &path,
+        "--out",
+        o,
+        "--frames",
+        "0.001,0.002",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let study_frames = stems(&out.join("cases/width-1.0/frames"));
+    // Frames are named by the time of the step that takes them, within a step of the time asked.
+    assert_eq!(study_frames, ["frame_00.0010", "frame_00.0020"]);
+    let (code, _, err) = indent(&["study", &path, "--out", o, "--frames=-1", "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--frames") && err.trim().lines().count() == 1,
+        "{err}"
+    );
+
+    let scene = scene_file(
+        &dir,
+        "one.toml",
+        "layer = { thickness = 15.0, half_width = 15.0 }\nmesh.density = 3\nrun = { end_time = 0.002 }\n",
+    );
+    let run_out = dir.join("run");
+    let r = run_out.to_str().unwrap();
+    let (code, _, err) = indent(&["run", &scene, "--out", r, "--frames", "0.001", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stems(&run_out.join("frames")), ["frame_00.0010"]);
+    let run_out = dir.join("run-default");
+    let r = run_out.to_str().unwrap();
+    let (code, _, err) = indent(&["run", &scene, "--out", r, "--frames", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        stems(&run_out.join("frames")),
+        ["frame_00.0010", "frame_00.0020"]
+    );
 }

@@ -112,3 +112,24 @@ fn committed_reports_are_from_the_committed_solver() {
         stale.join("\n")
     );
 }
+
+/// No committed report keeps a figure its summary no longer shows: every SVG in
+/// `reports/<study>/` is linked from that study's `summary.md` (a figure dropped from a study, such
+/// as `stability`'s bond-penalty map, goes with it).
+#[test]
+fn committed_reports_hold_no_orphan_figures() {
+    let mut orphans = Vec::new();
+    for b in studies::builtin::BUILTIN {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../reports")
+            .join(b.name);
+        let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            if name.ends_with(".svg") && !md.contains(&format!("({name})")) {
+                orphans.push(format!("reports/{}/{name}", b.name));
+            }
+        }
+    }
+    assert!(orphans.is_empty(), "figures no summary links: {orphans:?}");
+}

@@ -267,3 +267,41 @@ fn builtin_studies_expand() {
         assert!(!s.description.is_empty(), "{}: no description", b.name);
     }
 }
+
+/// Claim: every built-in study runs the default continuum (mixed crossed triangles on one
+/// conforming mesh, logarithmic strain) in every case, except where it compares discretisations
+/// on purpose: those name `mesh.continuum` as an axis (`smoke`, `speed-accuracy`, `stability`,
+/// `limit-load`), and even there at least one value is the conforming mesh. The report header's
+/// discretisation row (`report::discretisations`) is built from these resolved scenes.
+#[test]
+fn builtin_studies_run_the_conforming_continuum_unless_they_compare() {
+    let comparing: Vec<&str> = studies::builtin::BUILTIN
+        .iter()
+        .filter(|b| {
+            let s = studies::builtin::load(b.name).unwrap().unwrap();
+            s.axis("mesh.continuum").is_some()
+        })
+        .map(|b| b.name)
+        .collect();
+    assert_eq!(
+        comparing,
+        ["smoke", "speed-accuracy", "stability", "limit-load"],
+        "the studies that compare continua"
+    );
+    for b in studies::builtin::BUILTIN {
+        let s = studies::builtin::load(b.name).unwrap().unwrap();
+        let cases = s.expand().unwrap();
+        let conforming = |c: &studies::study::CaseSpec| {
+            c.scene.mesh.continuum == solver::Continuum::Conforming
+                && c.scene.mesh.cells == solver::Cells::Mixed
+                && c.scene.numerics.strain == solver::StrainMeasure::Log
+        };
+        if comparing.contains(&b.name) {
+            assert!(cases.iter().any(conforming), "{}", b.name);
+        } else {
+            for c in &cases {
+                assert!(conforming(c), "{}: {} is not conforming", b.name, c.id);
+            }
+        }
+    }
+}

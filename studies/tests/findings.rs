@@ -50,7 +50,7 @@ fn smoke_with(findings: &str) -> Result<StudyDef, studies::study::StudyError> {
 #[test]
 fn placeholders_render_and_bad_ones_name_study_and_placeholder() {
     let ok = smoke_with(
-        "{count(id)} cases; {p_peak_mpa[width=1,penalty_factor=50]:.3} MPa; \
+        "{count(id)} cases; {p_peak_mpa[width=1,continuum=conforming]:.3} MPa; \
          {max(p_peak_mpa[width=0.6]):.2}; {(1-2)*3:+.1}; {{literal}}; `{-1:.1}`",
     )
     .unwrap();
@@ -70,11 +70,7 @@ fn placeholders_render_and_bad_ones_name_study_and_placeholder() {
         ("p_peak_mpa[width=1.0]", false, "matches 2 cases"),
         ("p_peak_mpa[colour=red]", true, "no column or axis `colour`"),
         ("median(p_peak_mpa)", true, "unknown function `median`"),
-        (
-            "p_peak_mpa[width=1,penalty_factor=20]:x",
-            true,
-            "format `x`",
-        ),
+        ("p_peak_mpa[width=1,continuum=bonded]:x", true, "format `x`"),
         ("1 +", true, "expected a value"),
     ] {
         let e = match smoke_with(&format!("text {{{placeholder}}} text")) {
@@ -141,6 +137,15 @@ fn quoted(study: &str) -> &'static [f64] {
         // The first split's time at each density, from the cases' `history.csv` (no results
         // column holds it), and the bonded continuum's point-check peaks before the preset moved.
         "mesh-peak" => &[0.295, 0.297, 0.294, 26.2, 16.6, 13.5],
+        // Bonded squares' committed mesh-convergence before the conforming mesh became the
+        // default (the pressures at densities 2 to 32, the observed order and the extrapolation),
+        // and their elastic stiffness error at the paper's density (README, Cells).
+        "mesh-convergence" => &[2.221, 3.016, 3.204, 3.131, 3.083, 0.61, 2.994, 10.0],
+        // Bonded squares' committed size-strength at density 10 before the conforming mesh
+        // became the default: constant strength, fragment and element measures.
+        "size-strength" => &[0.65, 1.03, 2.7, 8.4, 5.3, 6.9, 14.3],
+        // `stability-contact`'s penalties, which that study maps.
+        "stability" => &[1e9, 1e10],
         _ => &[],
     }
 }

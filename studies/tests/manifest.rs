@@ -130,7 +130,7 @@ fn collect_names_missing_cases() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("3 of 4 cases are not in"), "{err}");
-    assert!(err.contains("width-1.0_penalty_factor-50.0"), "{err}");
+    assert!(err.contains("width-1.0_continuum-conforming"), "{err}");
 }
 
 /// Bad manifests and indices are exit 2 with one line naming the file: an index past the end

@@ -18,7 +18,9 @@ use studies::presets::preset;
 fn the_papers_three_peaks_within_ten_percent() {
     let mut points = Vec::new();
     for (width, paper) in [(1.0, 42.5e6), (0.6, 72.0e6), (0.2, 110.0e6)] {
-        let scene = preset(&format!("calibrated-b{width:.1}")).expect("a calibrated preset");
+        let scene = preset(&format!("calibrated-b{width:.1}"))
+            .expect("the preset file parses")
+            .expect("a calibrated preset");
         let out = Simulation::new(&scene).unwrap().run(&mut Silent);
         eprintln!(
             "B = {width} m: peak {:.2} MPa at {:.3} s ({:?}), paper {:.1} MPa",

@@ -14,7 +14,7 @@ mesh.density = 3
 run = { end_time = 0.003, output_interval = 0.0005 }
 [axes]
 indenter.width = [1.0, 0.6]
-bond.penalty_factor = [20.0, 50.0]
+mesh.grading = [0.25, 0.5]
 "#;
 
 fn tempdir(tag: &str) -> PathBuf {
@@ -79,12 +79,12 @@ fn changed_parameter_recomputes_only_affected_cases() {
     let study = small(SMALL);
     let cases = study.expand().unwrap();
     run_study(&study, &cases, &out, &options(2)).unwrap();
-    let changed = small(&SMALL.replace("[20.0, 50.0]", "[20.0, 40.0]"));
+    let changed = small(&SMALL.replace("[0.25, 0.5]", "[0.25, 0.4]"));
     let cases = changed.expand().unwrap();
     let run = run_study(&changed, &cases, &out, &options(2)).unwrap();
     assert_eq!((run.computed, run.cached), (2, 2));
     for r in &run.results {
-        let uses = r.spec.scene.bond.penalty_factor == 40.0;
+        let uses = r.spec.scene.mesh.grading == 0.4;
         assert_eq!(r.cached, !uses, "{}", r.spec.id);
     }
 }
@@ -152,7 +152,7 @@ fn conforming_fracture_is_identical_with_one_and_two_jobs() {
     );
 }
 
-/// Two small cases, the second with a time step 1.5 times the critical one (it diverges);
+/// Two small cases, the second with a time step 3 times the critical one (it diverges);
 /// `run_extra` is appended inside the `run` table.
 fn diverging(run_extra: &str) -> String {
     format!(
@@ -162,13 +162,13 @@ fn diverging(run_extra: &str) -> String {
         mesh.density = 3
         run = {{ end_time = 0.01, output_interval = 0.0005, collapse_fraction = 0.0{run_extra} }}
         [axes]
-        numerics.safety_factor = [0.8, 1.5]
+        numerics.safety_factor = [0.8, 3.0]
         "#
     )
 }
 
-/// A case that blows up (a time step 1.5 times the critical one) is a row with status
-/// `diverged`; the other cases finish, and the results and report are still written.
+/// A case that blows up (a time step 3 times the critical one; at 1.5 times the conforming mesh's
+/// blow-up ends in the minimum-size stop, `stability`) is a row with status `diverged`; the other cases finish, and the results and report are still written.
 #[test]
 fn diverged_case_is_a_row_not_an_abort() {
     let out = tempdir("diverge");

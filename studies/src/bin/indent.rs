@@ -81,10 +81,10 @@ struct StudyArgs {
     /// Recompute cached cases too.
     #[arg(long)]
     force: bool,
-    /// Take frames (SVG, VTU) in every case: at the scene's run.frames, or at half and the
-    /// full end time.
-    #[arg(long)]
-    frames: bool,
+    /// Take frames (SVG, VTU) in every case: at the times given (s, comma separated), else at
+    /// the scene's run.frames, or at half and the full end time.
+    #[arg(long, value_delimiter = ',', num_args = 0.., value_name = "TIMES")]
+    frames: Option<Vec<f64>>,
     /// Change the base scene of every case, e.g. --set mesh.density=4 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
@@ -227,8 +227,9 @@ struct RunArgs {
     /// Override the mesh density (elements across the indenter half-width).
     #[arg(long)]
     density: Option<f64>,
-    /// Frame times, s (comma separated).
-    #[arg(long, value_delimiter = ',')]
+    /// Take frames (SVG, VTU): at the times given (s, comma separated), else at the scene's
+    /// run.frames, or at half and the full end time.
+    #[arg(long, value_delimiter = ',', num_args = 0.., value_name = "TIMES")]
     frames: Option<Vec<f64>>,
     /// No progress output.
     #[arg(long)]
@@ -275,8 +276,9 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
             Err(e) => return Ok(bad_input(&e.to_string())),
         },
         (None, Some(p)) => match studies::presets::preset(p) {
-            Some(s) => (s, p.clone()),
-            None => {
+            Ok(Some(s)) => (s, p.clone()),
+            Err(e) => return Ok(bad_input(&format!("preset `{p}`: {e}"))),
+            Ok(None) => {
                 return Ok(bad_input(&format!(
                     "unknown preset `{p}`: expected one of {}",
                     studies::presets::PRESETS.join(", ")
@@ -301,8 +303,12 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(d) = density {
         sc.mesh.density = d;
     }
-    if let Some(f) = frames {
-        sc.run.frames = f;
+    match frames {
+        Some(f) if !f.is_empty() => sc.run.frames = f,
+        Some(_) if sc.run.frames.is_empty() => {
+            sc.run.frames = vec![0.5 * sc.run.end_time, sc.run.end_time];
+        }
+        _ => {}
     }
     if let Err(e) = sc.validate() {
         return Ok(bad_input(&format!("{name}: {e}")));
@@ -441,14 +447,29 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         force: a.force,
         progress,
         threads: a.threads.unwrap_or(0),
-        ..studies::runner::RunOptions::for_study(&def, jobs, a.frames)
+        frame_times: a.frames.clone().unwrap_or_default(),
+        ..studies::runner::RunOptions::for_study(&def, jobs, a.frames.is_some())
     };
+    if let Some(t) = options
+        .frame_times
+        .iter()
+        .find(|t| !(t.is_finite() && **t >= 0.0))
+    {
+        return Ok(bad_input(&format!(
+            "--frames {t}: expected frame times in s, finite and not negative"
+        )));
+    }
     let mut command = format!("cargo study {}", a.study);
     for s in &a.set {
         command.push_str(&format!(" --set {s}"));
     }
-    if a.frames {
-        command.push_str(" --frames");
+    match &a.frames {
+        Some(t) if !t.is_empty() => {
+            let t: Vec<String> = t.iter().map(f64::to_string).collect();
+            command.push_str(&format!(" --frames {}", t.join(",")));
+        }
+        Some(_) => command.push_str(" --frames"),
+        None => {}
     }
     if a.plan || a.slurm {
         let manifest = studies::plan::Manifest::new(&def, &cases, &options);
@@ -729,6 +750,7 @@ fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
         threads: a.threads.max(1),
         force: a.force,
         frames: manifest.frames,
+        frame_times: manifest.frame_times.clone(),
         final_frame: manifest.final_frame,
         progress: if a.quiet {
             studies::runner::Progress::Quiet

@@ -111,25 +111,37 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
 pub(super) fn section(cx: &Context) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
     // The reference is the most expensive setting: finest mesh, least mass scaling, smallest
-    // time-step factor.
+    // time-step factor, and among discretisations of that setting the one with the most
+    // element-steps (the conforming mixed triangles against bonded squares).
     let mut by = vec!["h_m".to_string()];
     for k in ["numerics.mass_scaling", "numerics.safety_factor"] {
         if study.axis(k).is_some() {
             by.push(k.to_string());
         }
     }
+    by.push("element_steps".to_string());
+    let mut descending = vec![false; by.len()];
+    descending[by.len() - 1] = true;
     let sorted = df
         .clone()
         .lazy()
         .filter(col("p_peak_mpa").is_not_null())
-        .sort(by, SortMultipleOptions::default())
+        .sort(
+            by,
+            SortMultipleOptions::default()
+                .with_order_descending_multi(descending)
+                .with_maintain_order(true),
+        )
         .collect()?;
     let ref_id = strings(&sorted, "id")?.first().cloned().unwrap_or_default();
     let ref_p = f64s(&sorted, "p_peak_mpa")?
         .first()
         .copied()
         .unwrap_or(f64::NAN);
-    let group_key = if study.axis("mesh.density").is_some() {
+    // One colour per continuum when the study compares them, else per mesh density.
+    let group_key = if study.axis("mesh.continuum").is_some() {
+        col("mesh.continuum").cast(DataType::String)
+    } else if study.axis("mesh.density").is_some() {
         col("mesh.density").cast(DataType::String)
     } else {
         lit("all")
@@ -171,8 +183,9 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     let mut md = format!(
         "## Speed against accuracy\n\nError of the peak pressure against the reference case \
          `{ref_id}` ({ref_p:.3} MPa: finest mesh, least mass scaling, smallest time-step \
-         factor), against the cost. Sorted by element-steps; \"front\" marks the Pareto-optimal \
-         cases (no other case is both cheaper and more accurate).\n\n"
+         factor, the most element-steps of that setting), against the cost. Sorted by \
+         element-steps; \"front\" marks the Pareto-optimal cases (no other case is both cheaper \
+         and more accurate).\n\n"
     );
     let mut cols: Vec<(&str, &str, Fmt)> = vec![("id", "case", Fmt::Code)];
     let short = study.short_names();
