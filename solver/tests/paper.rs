@@ -26,7 +26,7 @@ use solver::{Scene, Simulation, Status};
 /// about 0.3 s (issue 32 is about that mechanism), so only "it ran cleanly and fractured" is
 /// asserted, not when it fails.
 #[test]
-fn paper_scene_fragments_to_a_stop() {
+fn paper_scene_runs_cleanly_and_fractures() {
     let scene = Scene::paper(1.0);
     let mut sim = Simulation::new(&scene).unwrap();
     let out = sim.run(&mut Silent);

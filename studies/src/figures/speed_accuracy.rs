@@ -31,20 +31,31 @@ pub fn pareto(cost: &[f64], error: &[f64]) -> Vec<usize> {
     front
 }
 
+/// The distinct groups, once each: ascending when every one is a number (mesh densities), else
+/// in order of first appearance (continua).
+fn distinct_groups(group: &[String]) -> Vec<String> {
+    let mut groups: Vec<String> = Vec::new();
+    for g in group {
+        if !groups.contains(g) {
+            groups.push(g.clone());
+        }
+    }
+    let numbers: Option<Vec<f64>> = groups.iter().map(|g| g.parse::<f64>().ok()).collect();
+    if let Some(n) = numbers {
+        let mut pairs: Vec<(f64, String)> = n.into_iter().zip(groups).collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        groups = pairs.into_iter().map(|(_, g)| g).collect();
+    }
+    groups
+}
+
 /// `table` has `error_pct`, `wall_s`, `element_steps` and a `group` text column (one colour per
 /// group, e.g. the mesh density). Cases with zero error (the reference) are left out of the log
 /// axes.
 pub fn render(table: &DataFrame, title: &str) -> Result<String> {
     let e = f64s(table, "error_pct")?;
     let group = strings(table, "group")?;
-    let mut groups: Vec<String> = group.clone();
-    groups.dedup();
-    groups.sort_by(|a, b| {
-        a.parse::<f64>()
-            .unwrap_or(f64::NAN)
-            .total_cmp(&b.parse::<f64>().unwrap_or(f64::NAN))
-    });
-    groups.dedup();
+    let groups = distinct_groups(&group);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -96,7 +107,11 @@ pub fn render(table: &DataFrame, title: &str) -> Result<String> {
                 chart
                     .draw_series(pts.iter().map(|&p| Circle::new(p, 5, colour.filled())))
                     .map_err(err)?
-                    .label(format!("density {g}"))
+                    .label(if g.parse::<f64>().is_ok() {
+                        format!("density {g}")
+                    } else {
+                        g.clone()
+                    })
                     .legend(move |(x, y)| Circle::new((x + 12, y), 5, colour.filled()));
             }
             legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
@@ -213,6 +228,20 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
 
 #[cfg(test)]
 mod tests {
+    /// Each group once: numbers ascending, names in order of first appearance.
+    #[test]
+    fn groups_are_distinct_and_ordered() {
+        let g = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            super::distinct_groups(&g(&["16", "2", "16", "4", "2"])),
+            g(&["2", "4", "16"])
+        );
+        assert_eq!(
+            super::distinct_groups(&g(&["conforming", "bonded", "conforming", "bonded"])),
+            g(&["conforming", "bonded"])
+        );
+    }
+
     #[test]
     fn pareto_front_keeps_the_undominated() {
         let cost = [1.0, 2.0, 3.0, 4.0, f64::NAN];
