@@ -142,6 +142,14 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
             .join("; ");
         let _ = writeln!(md, "| {label} | {text} |");
     }
+    for pairs in &study.exclude {
+        let text = pairs
+            .iter()
+            .map(|(k, v)| format!("`{k} = {v}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(md, "| left out | the cases with {text} |");
+    }
     // Status counts: a polars group-by.
     let counts = df
         .clone()

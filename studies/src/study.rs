@@ -19,6 +19,10 @@
 //! numerics.safety_factor = [0.5, 0.9]
 //! bond.penalty_factor = [20.0, 50.0]
 //!
+//! [[exclude]]                      # combinations left out: a case whose axis values match
+//! indenter.width = 0.2             # every key of one table is not run (each key an axis,
+//! numerics.safety_factor = 0.9     # each value one of its values)
+//!
 //! [report]
 //! figures = [{ kind = "pressure-time" }, { kind = "pressure-area" }]
 //! ```
@@ -98,6 +102,17 @@ pub enum StudyError {
         file: String,
         /// What was there.
         found: String,
+    },
+    /// An `[[exclude]]` table that names something other than an axis value, or that leaves
+    /// no case.
+    #[error("study {file}: exclude table {table}: {message}")]
+    Exclude {
+        /// 1-based index of the `[[exclude]]` table.
+        table: usize,
+        /// The file.
+        file: String,
+        /// What is wrong.
+        message: String,
     },
     /// A zip group whose axes have different lengths.
     #[error("study {file}: zip group {group} has axes of different lengths: {lengths}")]
@@ -185,6 +200,8 @@ struct RawStudy {
     #[serde(default)]
     zip: Vec<Table>,
     #[serde(default)]
+    exclude: Vec<Table>,
+    #[serde(default)]
     failures_expected: bool,
     #[serde(default)]
     report: Option<ReportSpec>,
@@ -219,6 +236,9 @@ pub struct StudyDef {
     base_table: Table,
     /// Dimensions of the grid, slowest first: a single axis, or the axes of one zip group.
     pub dims: Vec<Vec<Axis>>,
+    /// Combinations left out of the grid (`[[exclude]]`): a case whose axis values match every
+    /// `(key, value)` of one entry is not run.
+    pub exclude: Vec<Vec<(String, Value)>>,
     /// Diverged cases are the point of the study (e.g. `stability`): they do not make the exit
     /// code 1.
     pub failures_expected: bool,
@@ -337,6 +357,32 @@ impl StudyDef {
                 set_checked(&mut t, &axis.key, v.clone(), &axis.key, &file)?;
             }
         }
+        let mut exclude = Vec::new();
+        for (t, table) in raw.exclude.iter().enumerate() {
+            let bad = |message: String| StudyError::Exclude {
+                table: t + 1,
+                file: file.clone(),
+                message,
+            };
+            let mut pairs = Vec::new();
+            flatten_leaves(table, "", &mut pairs);
+            if pairs.is_empty() {
+                return Err(bad("names no axis".into()));
+            }
+            for (key, value) in &pairs {
+                let axis = dims
+                    .iter()
+                    .flatten()
+                    .find(|a| a.key == *key)
+                    .ok_or_else(|| bad(format!("`{key}` is not an axis of the study")))?;
+                if !axis.values.iter().any(|v| same_value(v, value)) {
+                    return Err(bad(format!(
+                        "`{key} = {value}` is not one of the axis's values"
+                    )));
+                }
+            }
+            exclude.push(pairs);
+        }
         let report = raw.report.unwrap_or_else(|| ReportSpec {
             figures: vec![Figure::PressureTime],
         });
@@ -350,6 +396,7 @@ impl StudyDef {
             scene_keys,
             base_table,
             dims,
+            exclude,
             failures_expected: raw.failures_expected,
             overrides: Vec::new(),
             report,
@@ -415,7 +462,8 @@ impl StudyDef {
         self.axes().filter(|a| a.values.len() > 1).collect()
     }
 
-    /// Number of cases (the product of the dimension lengths).
+    /// Number of grid points (the product of the dimension lengths): the number of cases, or an
+    /// upper bound of it when `[[exclude]]` leaves some out.
     pub fn len(&self) -> usize {
         self.dims.iter().map(|d| d[0].values.len()).product()
     }
@@ -495,6 +543,29 @@ impl StudyDef {
                 params,
             });
         }
+        // Excluded combinations go; the rest are numbered in order, so that an index is a
+        // position (the manifest's and the results table's).
+        if !self.exclude.is_empty() {
+            cases.retain(|c| {
+                !self.exclude.iter().any(|pairs| {
+                    pairs.iter().all(|(k, want)| {
+                        c.params
+                            .iter()
+                            .any(|(key, v)| key == k && same_value(v, want))
+                    })
+                })
+            });
+            if cases.is_empty() {
+                return Err(StudyError::Exclude {
+                    table: self.exclude.len(),
+                    file: self.origin.clone(),
+                    message: "the exclusions leave no case".into(),
+                });
+            }
+            for (i, c) in cases.iter_mut().enumerate() {
+                c.index = i;
+            }
+        }
         // Distinct values can sanitise to the same id: disambiguate with the hash.
         let mut count = std::collections::HashMap::new();
         for c in &cases {
@@ -506,6 +577,20 @@ impl StudyDef {
             }
         }
         Ok(cases)
+    }
+}
+
+/// `a` and `b` are the same axis value: equal numbers (an integer and a float alike), or equal
+/// values otherwise.
+fn same_value(a: &Value, b: &Value) -> bool {
+    let num = |v: &Value| match v {
+        Value::Integer(i) => Some(*i as f64),
+        Value::Float(f) => Some(*f),
+        _ => None,
+    };
+    match (num(a), num(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
     }
 }
 

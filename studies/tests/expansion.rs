@@ -305,3 +305,60 @@ fn builtin_studies_run_the_conforming_continuum_unless_they_compare() {
         }
     }
 }
+
+/// `[[exclude]]` leaves out the cases whose axis values match every key of one table (numbers
+/// compare as numbers, so `8` matches `8.0`), keeps the others' ids and hashes, and numbers the
+/// rest in order; a key that is not an axis, a value the axis does not have, and exclusions that
+/// leave no case are errors naming the file and the table.
+#[test]
+fn exclude_leaves_out_matching_combinations() {
+    let grid = r#"
+        [axes]
+        indenter.width = [1.0, 0.6, 0.2]
+        mesh.density = [4, 8]
+        "#;
+    let all = parse(grid).unwrap().expand().unwrap();
+    let s = parse(&format!(
+        "{grid}\n[[exclude]]\nindenter.width = 0.2\nmesh.density = 8.0\n[[exclude]]\nindenter.width = 1\nmesh.density = 4\n"
+    ))
+    .unwrap();
+    let cases = s.expand().unwrap();
+    assert_eq!((all.len(), cases.len(), s.len()), (6, 4, 6));
+    let ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(
+        ids,
+        [
+            "width-1.0_density-8",
+            "width-0.6_density-4",
+            "width-0.6_density-8",
+            "width-0.2_density-4"
+        ]
+    );
+    for (i, c) in cases.iter().enumerate() {
+        assert_eq!(c.index, i);
+        let same = all.iter().find(|a| a.id == c.id).unwrap();
+        assert_eq!(same.hash, c.hash);
+    }
+    for (extra, says) in [
+        (
+            "[[exclude]]\nlayer.thickness = 60.0\n",
+            "`layer.thickness` is not an axis",
+        ),
+        (
+            "[[exclude]]\nmesh.density = 5\n",
+            "`mesh.density = 5` is not one of",
+        ),
+        ("[[exclude]]\n", "names no axis"),
+    ] {
+        let e = err(&format!("{grid}\n{extra}"));
+        assert!(e.contains("exclude table 1") && e.contains(says), "{e}");
+    }
+    let none = parse(&format!("{grid}\n[[exclude]]\nmesh.density = [4]\n"));
+    assert!(none.is_err(), "an array is not an axis value");
+    let empty = parse(&format!(
+        "{grid}\n[[exclude]]\nmesh.density = 4\n[[exclude]]\nmesh.density = 8\n"
+    ))
+    .unwrap();
+    let e = empty.expand().unwrap_err().to_string();
+    assert!(e.contains("leave no case"), "{e}");
+}

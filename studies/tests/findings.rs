@@ -132,8 +132,10 @@ fn quoted(study: &str) -> &'static [f64] {
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
-        // in solver/tests/bearing.rs.
-        "limit-load" => &[1.0, 5.0],
+        // in solver/tests/bearing.rs; the bonded mixed density-8 pair's committed values before
+        // it was left out (1.160 and 1.229 times the classical values, +0.2% and −0.7% from the
+        // conforming mesh, 1380 of 2150 s of CPU).
+        "limit-load" => &[1.0, 5.0, 1.160, 1.229, 0.2, 0.7, 1380.0, 2150.0],
         // The first split's time at each density, from the cases' `history.csv` (no results
         // column holds it), and the bonded continuum's point-check peaks before the preset moved.
         "mesh-peak" => &[0.295, 0.297, 0.294, 26.2, 16.6, 13.5],
