@@ -116,3 +116,48 @@ fn contact_penalty_far_above_the_bond_penalty_is_stable() {
         assert!(balance < 0.01, "K = {k}: balance error {balance}");
     }
 }
+
+/// The same scene on the default conforming continuum (mixed crossed triangles, logarithmic
+/// strain), whose step at the paper's contact penalty is the contact springs' conservative bound:
+/// 1.1 of it runs to the end time for every damping; 1.5 (undamped and mass-proportional) and
+/// 2.0 (every damping) blow up, and are reported `diverged`, not as the paper's degenerate stop
+/// that the over-stressed element trips first. At the stop these runs hold 1.9 to 8.2 times the
+/// energy put in (measured 2026-12-21; the bound is 1.05), and no genuine stop of the 14 built-in
+/// studies changed status under the rule.
+#[test]
+fn conforming_blow_up_is_reported_diverged_not_degenerate() {
+    let conforming = |safety: f64, damping: Damping| {
+        let mut s = Scene::paper(1.0);
+        s.layer.thickness = 15.0;
+        s.layer.half_width = 15.0;
+        s.mesh.density = 4.0;
+        s.run.end_time = 0.02;
+        s.run.output_interval = 5e-4;
+        s.run.collapse_fraction = 0.0;
+        s.numerics.safety_factor = safety;
+        s.numerics.damping = damping;
+        match Simulation::new(&s) {
+            Ok(mut sim) => sim.run(&mut Silent).status,
+            Err(e) => panic!("scene: {e}"),
+        }
+    };
+    for damping in DAMPINGS {
+        assert_eq!(
+            conforming(1.1, damping),
+            Status::Finished,
+            "1.1, {damping:?}"
+        );
+        assert_eq!(
+            conforming(2.0, damping),
+            Status::Diverged,
+            "2.0, {damping:?}"
+        );
+    }
+    for damping in &DAMPINGS[..2] {
+        assert_eq!(
+            conforming(1.5, *damping),
+            Status::Diverged,
+            "1.5, {damping:?}"
+        );
+    }
+}

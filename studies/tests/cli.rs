@@ -201,9 +201,8 @@ fn user_study_writes_cases_and_report_and_reruns_from_cache() {
 }
 
 /// A study with a case far above the critical time step (3 times) exits 1 (some cases failed),
-/// but still writes its report. (At 1.5 times, on the default conforming continuum, the blow-up
-/// over-stresses an element into the paper's minimum-size stop before the energy has grown
-/// tenfold: `stability` maps where each outcome occurs.)
+/// but still writes its report. (The default conforming continuum runs stably to 1.1 times its
+/// conservative step and diverges from 1.5 times, `stability`; 3 times leaves no doubt.)
 #[test]
 fn diverged_case_gives_exit_code_1() {
     let dir = tempdir("diverged");

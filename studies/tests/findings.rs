@@ -147,7 +147,9 @@ fn quoted(study: &str) -> &'static [f64] {
         // became the default: constant strength, fragment and element measures.
         "size-strength" => &[0.65, 1.03, 2.7, 8.4, 5.3, 6.9, 14.3],
         // `stability-contact`'s penalties, which that study maps.
-        "stability" => &[1e9, 1e10],
+        // The energy held at the stop over the energy put in for the blow-ups (their reasons in
+        // the report) and the classification's bound (solver/src/system/step.rs).
+        "stability" => &[1e9, 1e10, 1.9, 8.2, 1.05],
         _ => &[],
     }
 }

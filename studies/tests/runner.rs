@@ -167,8 +167,8 @@ fn diverging(run_extra: &str) -> String {
     )
 }
 
-/// A case that blows up (a time step 3 times the critical one; at 1.5 times the conforming mesh's
-/// blow-up ends in the minimum-size stop, `stability`) is a row with status `diverged`; the other cases finish, and the results and report are still written.
+/// A case that blows up (a time step 3 times the critical one; the conforming mesh's step is
+/// conservative, `stability`) is a row with status `diverged`; the other cases finish, and the results and report are still written.
 #[test]
 fn diverged_case_is_a_row_not_an_abort() {
     let out = tempdir("diverge");

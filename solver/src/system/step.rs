@@ -7,7 +7,15 @@ use super::System;
 use super::forces::{Pass, gravity_power};
 use crate::energy::StepPowers;
 use crate::fracture::{SplitRequest, Topology};
+use crate::math::Real;
 use crate::status::Halt;
+
+/// At the paper's degenerate stop, the fraction of the energy put in that the layer may hold
+/// beyond it before the stop is called a divergence (energy created by an unstable step). Every
+/// genuine stop of the built-in studies holds at most 1.000 times its input (elastic runs exactly
+/// it, dissipating ones less), every blow-up of `stability` on the conforming mesh at least 1.10
+/// times (measured 2026-12-21); 5% lies between with room on both sides.
+const CREATED_AT_STOP: Real = 0.05;
 
 impl System {
     /// One leapfrog step: forces at `x_n`, kick to `v_{n+½}`, drift to `x_{n+1}`; then the
@@ -204,8 +212,10 @@ impl System {
 
     /// An inverted element, or one that must split but is at the minimum size, is the paper's
     /// degenerate stop (`stop`), unless the whole solution is blowing up: the energies are
-    /// evaluated now, and growth beyond the divergence bound reports divergence. (An unstable step
-    /// inverts or over-stresses elements within a few steps, before the periodic energy check.)
+    /// evaluated now, and a mechanical energy (kinetic + stored, contact included) more than
+    /// [`CREATED_AT_STOP`] above the energy put in reports divergence. (An unstable step inverts
+    /// or over-stresses elements within a few steps, before the periodic energy check; a passive
+    /// layer cannot hold more than it was given, so the excess is energy the step created.)
     fn classify_degenerate(&mut self, stop: Halt) -> Halt {
         let step = self.steps;
         let kinetic = self.kinetic_energy();
@@ -215,7 +225,7 @@ impl System {
             + (self.ledger.work + self.ledger.indenter_work).abs();
         if !mechanical.is_finite() {
             Halt::NonFinite { step }
-        } else if input > 0.0 && mechanical > self.integrator.divergence_growth * input {
+        } else if input > 0.0 && mechanical > (1.0 + CREATED_AT_STOP) * input {
             Halt::EnergyGrowth {
                 step,
                 ratio: mechanical / input,
