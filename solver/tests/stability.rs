@@ -14,8 +14,9 @@
 
 use solver::{Damping, Scene, Simulation, Status, observer::Silent};
 
-fn scene(safety: f64, penalty: f64, damping: Damping) -> Scene {
-    let mut s = Scene::paper(1.0).bonded_squares();
+/// The `stability` study's scene on the default continuum, at time-step factor `safety`.
+fn base(safety: f64, damping: Damping) -> Scene {
+    let mut s = Scene::paper(1.0);
     s.layer.thickness = 15.0;
     s.layer.half_width = 15.0;
     s.mesh.density = 4.0;
@@ -24,16 +25,25 @@ fn scene(safety: f64, penalty: f64, damping: Damping) -> Scene {
     s.run.collapse_fraction = 0.0;
     s.numerics.safety_factor = safety;
     s.numerics.damping = damping;
+    s
+}
+
+/// That scene on bonded squares with bond penalty `penalty` E.
+fn scene(safety: f64, penalty: f64, damping: Damping) -> Scene {
+    let mut s = base(safety, damping).bonded_squares();
     s.bond.penalty_factor = penalty;
     s
 }
 
-fn status(safety: f64, penalty: f64, damping: Damping) -> Status {
-    let mut sim = match Simulation::new(&scene(safety, penalty, damping)) {
-        Ok(s) => s,
+fn run_status(scene: &Scene) -> Status {
+    match Simulation::new(scene) {
+        Ok(mut sim) => sim.run(&mut Silent).status,
         Err(e) => panic!("scene: {e}"),
-    };
-    sim.run(&mut Silent).status
+    }
+}
+
+fn status(safety: f64, penalty: f64, damping: Damping) -> Status {
+    run_status(&scene(safety, penalty, damping))
 }
 
 const DAMPINGS: [Damping; 3] = [
@@ -126,21 +136,7 @@ fn contact_penalty_far_above_the_bond_penalty_is_stable() {
 /// studies changed status under the rule.
 #[test]
 fn conforming_blow_up_is_reported_diverged_not_degenerate() {
-    let conforming = |safety: f64, damping: Damping| {
-        let mut s = Scene::paper(1.0);
-        s.layer.thickness = 15.0;
-        s.layer.half_width = 15.0;
-        s.mesh.density = 4.0;
-        s.run.end_time = 0.02;
-        s.run.output_interval = 5e-4;
-        s.run.collapse_fraction = 0.0;
-        s.numerics.safety_factor = safety;
-        s.numerics.damping = damping;
-        match Simulation::new(&s) {
-            Ok(mut sim) => sim.run(&mut Silent).status,
-            Err(e) => panic!("scene: {e}"),
-        }
-    };
+    let conforming = |safety: f64, damping: Damping| run_status(&base(safety, damping));
     for damping in DAMPINGS {
         assert_eq!(
             conforming(1.1, damping),

@@ -159,14 +159,21 @@ impl StudyRun {
     }
 }
 
-/// The scene as run: with the options' frame times, or default ones when frames are asked for
-/// and the scene has none.
+/// What `--frames` does to a scene (`study` and `run` alike): frames at `times`, else at the
+/// scene's own `run.frames`, else at half and the full end time.
+pub fn take_frames(scene: &mut solver::Scene, times: &[f64]) {
+    if !times.is_empty() {
+        scene.run.frames = times.to_vec();
+    } else if scene.run.frames.is_empty() {
+        scene.run.frames = vec![0.5 * scene.run.end_time, scene.run.end_time];
+    }
+}
+
+/// The scene as run: with frames taken as [`take_frames`] says when frames are asked for.
 fn scene_to_run(spec: &CaseSpec, options: &RunOptions) -> solver::Scene {
     let mut scene = spec.scene.clone();
-    if options.frames && !options.frame_times.is_empty() {
-        scene.run.frames = options.frame_times.clone();
-    } else if options.frames && scene.run.frames.is_empty() {
-        scene.run.frames = vec![0.5 * scene.run.end_time, scene.run.end_time];
+    if options.frames {
+        take_frames(&mut scene, &options.frame_times);
     }
     scene
 }

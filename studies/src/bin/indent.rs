@@ -303,12 +303,8 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(d) = density {
         sc.mesh.density = d;
     }
-    match frames {
-        Some(f) if !f.is_empty() => sc.run.frames = f,
-        Some(_) if sc.run.frames.is_empty() => {
-            sc.run.frames = vec![0.5 * sc.run.end_time, sc.run.end_time];
-        }
-        _ => {}
+    if let Some(times) = frames {
+        studies::runner::take_frames(&mut sc, &times);
     }
     if let Err(e) = sc.validate() {
         return Ok(bad_input(&format!("{name}: {e}")));
