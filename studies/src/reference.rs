@@ -6,14 +6,6 @@
 /// thickness the contact area is B m². They imply roughly `p ∝ B^-0.56`.
 pub const PAPER: [(f64, f64); 3] = [(1.0, 42.5), (0.6, 72.0), (0.2, 110.0)];
 
-/// The paper's peaks as a table: `width_m`, `p_paper_mpa`.
-pub fn paper_table() -> anyhow::Result<polars::prelude::DataFrame> {
-    Ok(polars::prelude::df!(
-        "width_m" => PAPER.iter().map(|p| p.0).collect::<Vec<_>>(),
-        "p_paper_mpa" => PAPER.iter().map(|p| p.1).collect::<Vec<_>>(),
-    )?)
-}
-
 /// ISO 19906 local pressure–area curve `p = 7.40 A^-0.7`, MPa (A in m²).
 pub fn iso19906(area: f64) -> f64 {
     7.40 * area.powf(-0.7)

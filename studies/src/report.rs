@@ -14,8 +14,9 @@ use crate::runner::StudyRun;
 use crate::status::CaseStatus;
 use crate::study::StudyDef;
 use anyhow::{Context, Result};
-use polars::prelude::*;
+use polars::prelude::DataFrame;
 use solver::Status;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -150,24 +151,18 @@ fn header(md: &mut String, study: &StudyDef, df: &DataFrame, command: &str) -> R
             .join(", ");
         let _ = writeln!(md, "| left out | the cases with {text} |");
     }
-    // Status counts: a polars group-by.
-    let counts = df
-        .clone()
-        .lazy()
-        .group_by([col("status")])
-        .agg([len().alias("n")])
-        .sort(["status"], SortMultipleOptions::default())
-        .collect()?;
-    let statuses = strings(&counts, "status")?;
-    let ns = f64s(&counts, "n")?;
+    // Status counts, in the order of the statuses' names.
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for s in strings(df, "status")? {
+        *counts.entry(s).or_default() += 1;
+    }
     let _ = writeln!(
         md,
         "| cases | {}: {} |",
         df.height(),
-        statuses
+        counts
             .iter()
-            .zip(&ns)
-            .map(|(s, n)| format!("{n:.0} {s}"))
+            .map(|(s, n)| format!("{n} {s}"))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -355,6 +350,7 @@ fn rising_note(df: &DataFrame) -> Result<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use polars::prelude::df;
 
     /// The note names each kind of "still rising" case with its count: a finished case's peak is
     /// its end-time pressure, a degenerate one's the pressure at the paper's stop, a diverged

@@ -9,8 +9,7 @@ use crate::status::CaseStatus;
 use crate::study::{StudyDef, id_value};
 use anyhow::{Context, Result};
 use polars::prelude::{
-    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, IntoLazy, ParquetWriter, SerReader,
-    SerWriter, UnionArgs, concat, lit,
+    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, ParquetWriter, SerReader, SerWriter,
 };
 use std::path::Path;
 use toml::Value;
@@ -183,21 +182,30 @@ fn axis_column(key: &str, values: &[&Value]) -> Column {
     }
 }
 
-/// The histories of all cases as one long table: `id`, then every `history.csv` column (`time`,
-/// `pressure`, ...). Cases without a history are left out.
+/// The histories of all cases as one long table: every `history.csv` column (`time`,
+/// `pressure`, ...), then `id`. Cases without a history are left out.
 pub fn histories(results: &[CaseResult]) -> Result<DataFrame> {
-    let mut frames = Vec::new();
+    let mut all: Option<DataFrame> = None;
     for r in results {
-        if let Some(df) = r.dir.read_history()? {
-            frames.push(df.lazy().with_column(lit(r.spec.id.as_str()).alias("id")));
+        if let Some(mut df) = r.dir.read_history()? {
+            let id = vec![r.spec.id.as_str(); df.height()];
+            df.with_column(Column::new("id".into(), id))?;
+            match &mut all {
+                None => all = Some(df),
+                Some(all) => {
+                    all.vstack_mut_owned(df)
+                        .context("concatenating the case histories")?;
+                }
+            }
         }
     }
-    if frames.is_empty() {
-        return Ok(DataFrame::empty());
-    }
-    concat(frames, UnionArgs::default())
-        .and_then(|lf| lf.collect())
-        .context("concatenating the case histories")
+    Ok(match all {
+        Some(mut df) => {
+            df.rechunk_mut();
+            df
+        }
+        None => DataFrame::empty(),
+    })
 }
 
 /// Reads a CSV file with a header.
@@ -234,12 +242,21 @@ pub fn without_timings(df: &DataFrame) -> DataFrame {
 
 /// Column `name` as f64 values (nulls as NaN).
 pub fn f64s(df: &DataFrame, name: &str) -> Result<Vec<f64>> {
+    Ok(opt_f64s(df, name)?
+        .into_iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect())
+}
+
+/// Column `name` as f64 values, `None` for nulls (the cases without a value, which [`f64s`]
+/// reads as NaN).
+pub fn opt_f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>> {
     let c = df
         .column(name)
         .with_context(|| format!("no column `{name}`"))?
         .cast(&DataType::Float64)
         .with_context(|| format!("column `{name}` is not numeric"))?;
-    Ok(c.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    Ok(c.f64()?.iter().collect())
 }
 
 /// Column `name` as strings (any type, formatted; nulls empty).

@@ -229,13 +229,9 @@ fn parquet_and_csv_hold_the_results_table() {
     let run = run_study(&study, &cases[..1], &out, &options(1)).unwrap();
     let df = studies::results::table(&study, &run.results).unwrap();
     studies::results::write(&df, &out).unwrap();
-    let back = LazyFrame::scan_parquet(
-        PlRefPath::new(out.join("results.parquet").to_str().unwrap()),
-        ScanArgsParquet::default(),
-    )
-    .unwrap()
-    .collect()
-    .unwrap();
+    let back = ParquetReader::new(std::fs::File::open(out.join("results.parquet")).unwrap())
+        .finish()
+        .unwrap();
     assert_eq!(back.height(), 1);
     assert_eq!(back.get_column_names(), df.get_column_names());
     let csv = studies::results::read_csv(&out.join("results.csv")).unwrap();

@@ -13,12 +13,11 @@
 //! predicts at x*. The calibrated preset is then checked by the `size-effect` study, which runs
 //! it unchanged at all three widths.
 
-use super::{Context, Section, require_axis, short_name, trend};
-use crate::reference::{PAPER, paper_table};
-use crate::results::{f64s, strings};
+use super::{Context, Section, group_rows, mean, require_axis, short_name, sorted_values, trend};
+use crate::reference::PAPER;
+use crate::results::{f64s, opt_f64s, strings};
 use crate::study::StudyDef;
 use anyhow::{Result, bail};
-use polars::prelude::*;
 use std::fmt::Write as _;
 
 /// A log-linear fit `ln p = a + b x` of one width.
@@ -90,43 +89,38 @@ pub(super) fn check(study: &StudyDef, x: &str) -> Result<(), String> {
 pub(super) fn section(cx: &Context, x: &str) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
     let mut values: Vec<(String, f64)> = Vec::new();
-    let paper = paper_table()?;
-    // One row per (x, width): the mean peak, with the error against the paper.
-    let cells = df
-        .clone()
-        .lazy()
-        .filter(col("p_peak_mpa").is_not_null())
-        .group_by([col(x), col("width_m")])
-        .agg([
-            col("p_peak_mpa").mean().alias("p"),
-            col("t_peak_s").mean().alias("t"),
-            col("status").first().alias("status"),
-        ])
-        .join(
-            paper.lazy(),
-            [col("width_m")],
-            [col("width_m")],
-            JoinArgs::new(JoinType::Inner),
-        )
-        .with_column(((col("p") / col("p_paper_mpa") - lit(1.0)) * lit(100.0)).alias("err_pct"))
-        .sort(
-            [x, "width_m"],
-            SortMultipleOptions::default().with_order_descending_multi([false, true]),
-        )
-        .collect()?;
-    if cells.height() == 0 {
+    // One cell per (x, width of the paper), in the order of x, widest first: the mean peak,
+    // with the error against the paper.
+    let order = sorted_values(df, x)?;
+    let (x_text, x_value) = (strings(df, x)?, f64s(df, x)?);
+    let (width, status) = (f64s(df, "width_m")?, strings(df, "status")?);
+    let (peak, time) = (opt_f64s(df, "p_peak_mpa")?, opt_f64s(df, "t_peak_s")?);
+    let paper = |w: f64| PAPER.iter().find(|(pw, _)| *pw == w).map(|&(_, p)| p);
+    let mut cells = group_rows(
+        (0..df.height())
+            .filter(|&i| peak[i].is_some() && paper(width[i]).is_some())
+            .map(|i| ((x_text[i].as_str(), width[i]), i)),
+    );
+    let rank = |xv: &str| order.iter().position(|v| v == xv);
+    cells.sort_by(|((xa, wa), _), ((xb, wb), _)| rank(xa).cmp(&rank(xb)).then(wb.total_cmp(wa)));
+    if cells.is_empty() {
         bail!("calibration: no case has a width of the paper (1.0, 0.6, 0.2 m) and a peak");
     }
-    let (cx, cw, cp) = (
-        f64s(&cells, x)?,
-        f64s(&cells, "width_m")?,
-        f64s(&cells, "p")?,
-    );
-    let (ct, ce, cs) = (
-        f64s(&cells, "t")?,
-        f64s(&cells, "err_pct")?,
-        strings(&cells, "status")?,
-    );
+    let mean_of =
+        |v: &[Option<f64>], rows: &[usize]| mean(rows.iter().map(|&i| v[i])).unwrap_or(f64::NAN);
+    let cx: Vec<f64> = cells.iter().map(|(_, rows)| x_value[rows[0]]).collect();
+    let cw: Vec<f64> = cells.iter().map(|((_, w), _)| *w).collect();
+    let cp: Vec<f64> = cells.iter().map(|(_, rows)| mean_of(&peak, rows)).collect();
+    let ct: Vec<f64> = cells.iter().map(|(_, rows)| mean_of(&time, rows)).collect();
+    let ce: Vec<f64> = cw
+        .iter()
+        .zip(&cp)
+        .map(|(w, p)| paper(*w).map_or(f64::NAN, |pp| (p / pp - 1.0) * 100.0))
+        .collect();
+    let cs: Vec<&str> = cells
+        .iter()
+        .map(|(_, rows)| status[rows[0]].as_str())
+        .collect();
     let mut xs: Vec<f64> = cx.clone();
     xs.sort_by(f64::total_cmp);
     xs.dedup();
@@ -150,7 +144,7 @@ pub(super) fn section(cx: &Context, x: &str) -> Result<Section> {
         let mut row = Vec::new();
         let mut sq = Vec::new();
         for (w, _) in &widths {
-            match (0..cells.height()).find(|&k| cx[k] == *xv && cw[k] == *w) {
+            match (0..cells.len()).find(|&k| cx[k] == *xv && cw[k] == *w) {
                 Some(k) => {
                     row.push(format!(
                         "{:.2} ({:+.0}%) at {:.3} s, {}",
@@ -173,7 +167,7 @@ pub(super) fn section(cx: &Context, x: &str) -> Result<Section> {
     let fits: Vec<WidthFit> = widths
         .iter()
         .filter_map(|&(w, paper)| {
-            let pts: Vec<(f64, f64)> = (0..cells.height())
+            let pts: Vec<(f64, f64)> = (0..cells.len())
                 .filter(|&k| cw[k] == w)
                 .map(|k| (cx[k], cp[k]))
                 .collect();
@@ -247,7 +241,7 @@ pub(super) fn section(cx: &Context, x: &str) -> Result<Section> {
     // Each width's model line and the paper's value share a colour; the paper's is thin.
     let mut lines: Vec<trend::Line> = Vec::new();
     for (c, (w, p)) in widths.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = (0..cells.height())
+        let pts: Vec<(f64, f64)> = (0..cells.len())
             .filter(|&k| cw[k] == *w && cp[k].is_finite())
             .map(|k| (cx[k], cp[k]))
             .collect();

@@ -12,7 +12,7 @@ use crate::reference;
 use crate::results::f64s;
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
+use polars::prelude::{Column, DataFrame, SortMultipleOptions};
 use std::fmt::Write as _;
 
 /// `table` has `h_m`, `p_peak_mpa` and `error_mpa` (|p − p_extrapolated|, or |p − p_finest|);
@@ -124,15 +124,10 @@ pub fn render(table: &DataFrame, order: Option<f64>, title: &str) -> Result<Stri
 /// finest value the differences are taken from).
 pub(super) fn section(cx: &Context) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
-    let t = df
-        .clone()
-        .lazy()
-        .filter(col("p_peak_mpa").is_not_null())
-        .sort(
-            ["h_m"],
-            SortMultipleOptions::default().with_order_descending(true),
-        )
-        .collect()?;
+    let mut t = df.filter(&df.column("p_peak_mpa")?.is_not_null())?.sort(
+        ["h_m"],
+        SortMultipleOptions::default().with_order_descending(true),
+    )?;
     let h = f64s(&t, "h_m")?;
     let p = f64s(&t, "p_peak_mpa")?;
     let n = h.len();
@@ -155,15 +150,13 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     } else {
         (None, p.last().copied().unwrap_or(f64::NAN))
     };
-    let t = t
-        .lazy()
-        .with_columns([
-            abs(col("p_peak_mpa") - lit(reference_value)).alias("error_mpa"),
-            (abs(col("p_peak_mpa") - lit(reference_value)) / lit(reference_value.abs())
-                * lit(100.0))
-            .alias("error_pct"),
-        ])
-        .collect()?;
+    let error: Vec<f64> = p.iter().map(|v| abs(v - reference_value)).collect();
+    let error_pct: Vec<f64> = error
+        .iter()
+        .map(|e| e / reference_value.abs() * 100.0)
+        .collect();
+    t.with_column(Column::new("error_mpa".into(), error))?;
+    t.with_column(Column::new("error_pct".into(), error_pct))?;
     let mut cols: Vec<(&str, &str, Fmt)> = vec![("id", "case", Fmt::Code)];
     let short = study.short_names();
     for (key, name) in &short {

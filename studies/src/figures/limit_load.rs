@@ -18,7 +18,7 @@ use crate::reference;
 use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
+use polars::prelude::Column;
 use std::fmt::Write as _;
 
 /// The smallest observed order from which the plateau is extrapolated.
@@ -231,22 +231,15 @@ fn render(
 ) -> Result<String> {
     // (series, position in it coarse to fine, points)
     type Curve = (usize, usize, Vec<(f64, f64)>);
+    let history_ids = strings(cx.histories, "id")?;
+    let penetration = f64s(cx.histories, "penetration")?;
+    let pressure = f64s(cx.histories, "pressure_mean")?;
     let mut curves: Vec<Curve> = Vec::new();
     for (g, s) in groups.iter().enumerate() {
         for (k, &i) in s.rows.iter().enumerate() {
-            let one = cx
-                .histories
-                .clone()
-                .lazy()
-                .filter(col("id").eq(lit(ids[i].as_str())))
-                .select([col("penetration"), col("pressure_mean")])
-                .collect()?;
-            let x = f64s(&one, "penetration")?;
-            let p = f64s(&one, "pressure_mean")?;
-            let pts = x
-                .into_iter()
-                .zip(p)
-                .map(|(x, p)| (x, p / 1e6 / classical[i]))
+            let pts = (0..cx.histories.height())
+                .filter(|&r| history_ids[r] == ids[i])
+                .map(|r| (penetration[r], pressure[r] / 1e6 / classical[i]))
                 .filter(|(x, p)| x.is_finite() && p.is_finite())
                 .collect();
             curves.push((g, k, pts));

@@ -21,7 +21,7 @@ use crate::results::strings;
 use crate::runner::CaseResult;
 use crate::study::StudyDef;
 use anyhow::Result;
-use polars::prelude::*;
+use polars::prelude::{DataFrame, SortOptions};
 use serde::{Deserialize, Serialize};
 
 /// A figure of the report (one module each).
@@ -197,21 +197,34 @@ fn labels(study: &StudyDef, df: &DataFrame) -> Result<Vec<(String, String)>> {
         .collect())
 }
 
-/// `|e|` (polars' `abs` is behind a feature this build does not need otherwise).
-fn abs(e: Expr) -> Expr {
-    when(e.clone().lt(lit(0.0)))
-        .then(lit(0.0) - e.clone())
-        .otherwise(e)
+/// `|e|` as the reports have always taken it: `0 − e` below zero, else `e` (a difference of −0
+/// stays −0, NaN stays NaN).
+fn abs(e: f64) -> f64 {
+    if e < 0.0 { 0.0 - e } else { e }
 }
 
-/// The distinct values of a column as text, sorted by the column's own order.
+/// The distinct values of a column as text, sorted by the column's own order (numbers as
+/// numbers, text as text; a null first, as the empty text).
 fn sorted_values(df: &DataFrame, key: &str) -> Result<Vec<String>> {
-    let u = df
-        .clone()
-        .lazy()
-        .group_by([col(key)])
-        .agg([len().alias("n")])
-        .sort([key], SortMultipleOptions::default())
-        .collect()?;
-    strings(&u, key)
+    let distinct = df.column(key)?.unique()?.sort(SortOptions::default())?;
+    strings(&distinct.into_frame(), key)
+}
+
+/// The rows grouped by equal key: each group's rows in order, the groups in the order of their
+/// first row.
+fn group_rows<K: PartialEq>(rows: impl IntoIterator<Item = (K, usize)>) -> Vec<(K, Vec<usize>)> {
+    let mut groups: Vec<(K, Vec<usize>)> = Vec::new();
+    for (key, row) in rows {
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, group)) => group.push(row),
+            None => groups.push((key, vec![row])),
+        }
+    }
+    groups
+}
+
+/// The mean of the values that are not null (`None` if none is), summed in order.
+fn mean(values: impl IntoIterator<Item = Option<f64>>) -> Option<f64> {
+    let values: Vec<f64> = values.into_iter().flatten().collect();
+    (!values.is_empty()).then(|| values.iter().fold(0.0, |sum, v| sum + v) / values.len() as f64)
 }

@@ -3,14 +3,14 @@
 //! peak per width against the paper's.
 
 use super::plot::{SIZE, TITLE, err, legend, log_log_mesh, log_range, rgb};
-use super::{Context, Section};
+use super::{Context, Section, group_rows, mean};
 use crate::markdown::{Fmt, markdown_table};
-use crate::reference::{self, PAPER, iso19906, masterson, paper_table};
-use crate::results::{f64s, statuses, strings};
+use crate::reference::{self, PAPER, iso19906, masterson};
+use crate::results::{f64s, opt_f64s, statuses, strings};
 use crate::status::CaseStatus;
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
+use polars::prelude::{Column, DataFrame, IdxSize};
 use solver::Status;
 use std::fmt::Write as _;
 
@@ -99,40 +99,80 @@ pub fn render(table: &DataFrame, model_label: &str, title: &str) -> Result<Strin
     Ok(svg)
 }
 
-/// The size-effect table: the model's peak per width (a group-by over the cases) joined with the
-/// paper's values, and the field curves at the same areas.
+/// The size-effect table: the model's peak per width (the cases with a peak, grouped by width,
+/// widest first) with the paper's values, and the field curves at the same areas.
+///
+/// Columns: `width_m`, `area_m2` (of the width's first case), `p_model_mpa` and `t_model_s`
+/// (means over the width's cases), `p_min_mpa`, `p_max_mpa`, `cases`, `p_paper_mpa` (null for a
+/// width the paper has not), `ratio` and `error_pct` (model against paper), `p_iso_mpa`,
+/// `p_masterson_mpa`.
 pub fn size_table(df: &DataFrame) -> Result<DataFrame> {
-    let paper = paper_table()?;
-    let t = df
-        .clone()
-        .lazy()
-        .filter(col("p_peak_mpa").is_not_null())
-        .group_by([col("width_m")])
-        .agg([
-            col("area_m2").first().alias("area_m2"),
-            col("p_peak_mpa").mean().alias("p_model_mpa"),
-            col("t_peak_s").mean().alias("t_model_s"),
-            col("p_peak_mpa").min().alias("p_min_mpa"),
-            col("p_peak_mpa").max().alias("p_max_mpa"),
-            len().alias("cases"),
-        ])
-        .join(
-            paper.lazy(),
-            [col("width_m")],
-            [col("width_m")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_columns([
-            (col("p_model_mpa") / col("p_paper_mpa")).alias("ratio"),
-            ((col("p_model_mpa") / col("p_paper_mpa") - lit(1.0)) * lit(100.0)).alias("error_pct"),
-            (lit(7.40) * col("area_m2").pow(lit(-0.7))).alias("p_iso_mpa"),
-            (lit(8.1) * col("area_m2").pow(lit(-0.5))).alias("p_masterson_mpa"),
-        ])
-        .sort(
-            ["width_m"],
-            SortMultipleOptions::default().with_order_descending(true),
-        )
-        .collect()?;
+    let width = f64s(df, "width_m")?;
+    let area = opt_f64s(df, "area_m2")?;
+    let p = opt_f64s(df, "p_peak_mpa")?;
+    let t = opt_f64s(df, "t_peak_s")?;
+    let mut groups = group_rows(
+        (0..df.height())
+            .filter(|&i| p[i].is_some())
+            .map(|i| (width[i], i)),
+    );
+    groups.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let paper = |w: f64| PAPER.iter().find(|(pw, _)| *pw == w).map(|&(_, pp)| pp);
+    let each = |f: &dyn Fn(f64, &[usize]) -> Option<f64>| -> Vec<Option<f64>> {
+        groups.iter().map(|(w, rows)| f(*w, rows)).collect()
+    };
+    let p_model = each(&|_, rows| mean(rows.iter().map(|&i| p[i])));
+    let p_paper = each(&|w, _| paper(w));
+    let ratio: Vec<Option<f64>> = p_model
+        .iter()
+        .zip(&p_paper)
+        .map(|(m, pp)| Some((*m)? / (*pp)?))
+        .collect();
+    let error_pct: Vec<Option<f64>> = p_model
+        .iter()
+        .zip(&p_paper)
+        .map(|(m, pp)| Some(((*m)? / (*pp)? - 1.0) * 100.0))
+        .collect();
+    let first_area = each(&|_, rows| area[rows[0]]);
+    let column = |name: &str, v: Vec<Option<f64>>| Column::new(name.into(), v);
+    let t = DataFrame::new_infer_height(vec![
+        Column::new(
+            "width_m".into(),
+            groups.iter().map(|g| g.0).collect::<Vec<_>>(),
+        ),
+        column("area_m2", first_area.clone()),
+        column("p_model_mpa", p_model),
+        column(
+            "t_model_s",
+            each(&|_, rows| mean(rows.iter().map(|&i| t[i]))),
+        ),
+        column(
+            "p_min_mpa",
+            each(&|_, rows| rows.iter().filter_map(|&i| p[i]).reduce(f64::min)),
+        ),
+        column(
+            "p_max_mpa",
+            each(&|_, rows| rows.iter().filter_map(|&i| p[i]).reduce(f64::max)),
+        ),
+        Column::new(
+            "cases".into(),
+            groups
+                .iter()
+                .map(|g| g.1.len() as IdxSize)
+                .collect::<Vec<_>>(),
+        ),
+        column("p_paper_mpa", p_paper),
+        column("ratio", ratio),
+        column("error_pct", error_pct),
+        column(
+            "p_iso_mpa",
+            first_area.iter().map(|a| a.map(iso19906)).collect(),
+        ),
+        column(
+            "p_masterson_mpa",
+            first_area.iter().map(|a| a.map(masterson)).collect(),
+        ),
+    ])?;
     Ok(t)
 }
 

@@ -2,10 +2,10 @@
 
 use super::plot::{LABEL, SIZE, TITLE, err, legend, light_grid, series_colour, tick, zero_range};
 use super::{Context, Section, labels};
-use crate::results::f64s;
+use crate::results::{f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
+use polars::prelude::DataFrame;
 
 /// Draws the average contact pressure against time for each case of `histories` (the long table
 /// of [`crate::results::histories`]: `id`, `time`, `pressure` or `pressure_mean` in Pa), in the
@@ -22,20 +22,14 @@ pub fn render(histories: &DataFrame, cases: &[(String, String)], title: &str) ->
     } else {
         ("pressure", "average contact pressure p (MPa)")
     };
+    let ids = strings(histories, "id")?;
+    let time = f64s(histories, "time")?;
+    let pressure = f64s(histories, column)?;
     let mut curves = Vec::new();
     for (id, label) in cases {
-        let one = histories
-            .clone()
-            .lazy()
-            .filter(col("id").eq(lit(id.as_str())))
-            .select([col("time"), col(column).alias("pressure")])
-            .collect()?;
-        let t = f64s(&one, "time")?;
-        let p = f64s(&one, "pressure")?;
-        let pts: Vec<(f64, f64)> = t
-            .into_iter()
-            .zip(p)
-            .map(|(t, p)| (t, p / 1e6))
+        let pts: Vec<(f64, f64)> = (0..histories.height())
+            .filter(|&k| ids[k] == *id)
+            .map(|k| (time[k], pressure[k] / 1e6))
             .filter(|(t, p)| t.is_finite() && p.is_finite())
             .collect();
         curves.push((label.clone(), pts));

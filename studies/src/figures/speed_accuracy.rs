@@ -4,10 +4,10 @@
 use super::plot::{SIZE, TITLE, err, legend, log_log_mesh, log_range, rgb, series_colour};
 use super::{Context, Section, abs};
 use crate::markdown::{Fmt, markdown_table};
-use crate::results::{f64s, strings};
+use crate::results::{f64s, opt_f64s, strings};
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
+use polars::prelude::{Column, DataFrame, DataType, SortMultipleOptions};
 
 /// The Pareto front of (cost, error) points: indices of the points that no other point beats in
 /// both, sorted by cost. Non-finite points are never on it.
@@ -137,40 +137,33 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     by.push("element_steps".to_string());
     let mut descending = vec![false; by.len()];
     descending[by.len() - 1] = true;
-    let sorted = df
-        .clone()
-        .lazy()
-        .filter(col("p_peak_mpa").is_not_null())
-        .sort(
-            by,
-            SortMultipleOptions::default()
-                .with_order_descending_multi(descending)
-                .with_maintain_order(true),
-        )
-        .collect()?;
+    let sorted = df.filter(&df.column("p_peak_mpa")?.is_not_null())?.sort(
+        by,
+        SortMultipleOptions::default()
+            .with_order_descending_multi(descending)
+            .with_maintain_order(true),
+    )?;
     let ref_id = strings(&sorted, "id")?.first().cloned().unwrap_or_default();
     let ref_p = f64s(&sorted, "p_peak_mpa")?
         .first()
         .copied()
         .unwrap_or(f64::NAN);
     // One colour per continuum when the study compares them, else per mesh density.
-    let group_key = if study.axis("mesh.continuum").is_some() {
-        col("mesh.continuum").cast(DataType::String)
+    let group = if study.axis("mesh.continuum").is_some() {
+        df.column("mesh.continuum")?.cast(&DataType::String)?
     } else if study.axis("mesh.density").is_some() {
-        col("mesh.density").cast(DataType::String)
+        df.column("mesh.density")?.cast(&DataType::String)?
     } else {
-        lit("all")
+        Column::new("group".into(), vec!["all"; df.height()])
     };
-    let t = df
-        .clone()
-        .lazy()
-        .with_columns([
-            (abs(col("p_peak_mpa") - lit(ref_p)) / lit(ref_p.abs()) * lit(100.0))
-                .alias("error_pct"),
-            group_key.alias("group"),
-        ])
-        .sort(["element_steps"], SortMultipleOptions::default())
-        .collect()?;
+    let error_pct: Vec<Option<f64>> = opt_f64s(df, "p_peak_mpa")?
+        .into_iter()
+        .map(|p| p.map(|p| abs(p - ref_p) / ref_p.abs() * 100.0))
+        .collect();
+    let mut t = df.clone();
+    t.with_column(Column::new("error_pct".into(), error_pct))?;
+    t.with_column(group.with_name("group".into()))?;
+    let mut t = t.sort(["element_steps"], SortMultipleOptions::default())?;
     let steps = f64s(&t, "element_steps")?;
     let err = f64s(&t, "error_pct")?;
     let wall = f64s(&t, "wall_s")?;
@@ -188,13 +181,8 @@ pub(super) fn section(cx: &Context) -> Result<Section> {
     };
     let on_steps = front(&steps);
     let on_wall = front(&wall);
-    let t = t
-        .lazy()
-        .with_columns([
-            Series::new("pareto_steps".into(), on_steps).lit(),
-            Series::new("pareto_wall".into(), on_wall).lit(),
-        ])
-        .collect()?;
+    t.with_column(Column::new("pareto_steps".into(), on_steps))?;
+    t.with_column(Column::new("pareto_wall".into(), on_wall))?;
     let mut md = format!(
         "## Speed against accuracy\n\nError of the peak pressure against the reference case \
          `{ref_id}` ({ref_p:.3} MPa: finest mesh, least mass scaling, smallest time-step \

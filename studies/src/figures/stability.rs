@@ -8,7 +8,6 @@ use crate::status::CaseStatus;
 use crate::study::StudyDef;
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
 use solver::Status;
 use std::fmt::Write as _;
 
@@ -121,33 +120,19 @@ pub(super) fn section(cx: &Context, x: &str, y: &str) -> Result<Section> {
     let (study, df) = (cx.study, cx.df);
     let xs = sorted_values(df, x)?;
     let ys = sorted_values(df, y)?;
-    let severity: Vec<i32> = statuses(df)?.iter().map(|s| s.severity()).collect();
-    // One status per (x, y) cell: a group-by; with more axes, the worst status of the cell.
-    let cells = df
-        .clone()
-        .lazy()
-        .with_column(Series::new("severity".into(), severity).lit())
-        .sort(
-            ["severity"],
-            SortMultipleOptions::default().with_order_descending(true),
-        )
-        .group_by([col(x), col(y)])
-        .agg([
-            col("status").first().alias("status"),
-            col("steps").first().alias("steps"),
-            len().alias("n"),
-        ])
-        .collect()?;
-    let col_x = strings(&cells, x)?;
-    let cy = strings(&cells, y)?;
-    let cs = statuses(&cells)?;
-    let mut grid = vec![vec![None; xs.len()]; ys.len()];
-    for k in 0..cells.height() {
+    // One status per (x, y) cell; with more axes, the worst status of the cell's cases.
+    let status = statuses(df)?;
+    let (col_x, col_y) = (strings(df, x)?, strings(df, y)?);
+    let mut grid: Vec<Vec<Option<CaseStatus>>> = vec![vec![None; xs.len()]; ys.len()];
+    for (k, s) in status.iter().enumerate() {
         if let (Some(i), Some(j)) = (
             xs.iter().position(|v| *v == col_x[k]),
-            ys.iter().position(|v| *v == cy[k]),
+            ys.iter().position(|v| *v == col_y[k]),
         ) {
-            grid[j][i] = Some(cs[k]);
+            let cell = &mut grid[j][i];
+            if cell.is_none_or(|c| s.severity() > c.severity()) {
+                *cell = Some(*s);
+            }
         }
     }
     let short = |k: &str| short_name(study, k);

@@ -5,12 +5,11 @@ use super::plot::{
     LABEL, LOG_LABELS, SIZE, TITLE, err, finite_range, legend, light_grid, log_range, log_tick,
     series_colour, tick, zero_range,
 };
-use super::{Context, Section, require_axis, short_name, sorted_values};
-use crate::results::{f64s, strings};
+use super::{Context, Section, group_rows, mean, require_axis, short_name, sorted_values};
+use crate::results::{f64s, opt_f64s, strings};
 use crate::study::StudyDef;
 use anyhow::Result;
 use plotters::prelude::*;
-use polars::prelude::*;
 use std::fmt::Write as _;
 
 /// `series`: `(label, points)`; the x axis is logarithmic if `log_x`.
@@ -188,42 +187,42 @@ pub(super) fn section(cx: &Context, x: &str, series: Option<&str>) -> Result<Sec
                 .collect()
         }
     };
-    // Mean peak per (x, series) cell, then each series' change from its value at the largest x
-    // (a join of the cells with the last cell of each series).
-    let cells = df
-        .clone()
-        .lazy()
-        .with_column(Series::new("series".into(), labels).lit().alias("series"))
-        .filter(col("p_peak_mpa").is_not_null())
-        .group_by([col(x), col("series")])
-        .agg([col("p_peak_mpa").mean().alias("p")])
-        .sort([x], SortMultipleOptions::default());
-    let at_largest = cells
-        .clone()
-        .group_by([col("series")])
-        .agg([col("p").last().alias("p_ref")]);
-    let t = cells
-        .join(
-            at_largest,
-            [col("series")],
-            [col("series")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_column(((col("p") - col("p_ref")) / col("p_ref") * lit(100.0)).alias("change_pct"))
-        .sort([x], SortMultipleOptions::default())
-        .collect()?;
+    // Mean peak per (x, series) cell in the order of x, then each series' change from its value
+    // at the largest x (its last cell).
     let xs = sorted_values(df, x)?;
-    let mut ss = sorted_values(&t, "series")?;
+    let x_text = strings(df, x)?;
+    let x_value = f64s(df, x)?;
+    let peak = opt_f64s(df, "p_peak_mpa")?;
+    let mut cells = group_rows(
+        (0..df.height())
+            .filter(|&i| peak[i].is_some())
+            .map(|i| ((x_text[i].as_str(), labels[i].as_str()), i)),
+    );
+    cells.sort_by_key(|((xv, _), _)| xs.iter().position(|v| v == xv));
+    let tx: Vec<&str> = cells.iter().map(|((xv, _), _)| *xv).collect();
+    let txf: Vec<f64> = cells.iter().map(|(_, rows)| x_value[rows[0]]).collect();
+    let ts: Vec<&str> = cells.iter().map(|((_, s), _)| *s).collect();
+    let tp: Vec<f64> = cells
+        .iter()
+        .map(|(_, rows)| mean(rows.iter().map(|&i| peak[i])).unwrap_or(f64::NAN))
+        .collect();
+    let tc: Vec<f64> = (0..cells.len())
+        .map(|k| {
+            let p_ref = (0..cells.len())
+                .rev()
+                .find(|&j| ts[j] == ts[k])
+                .map_or(f64::NAN, |j| tp[j]);
+            (tp[k] - p_ref) / p_ref * 100.0
+        })
+        .collect();
+    let mut ss: Vec<String> = ts.iter().map(|s| s.to_string()).collect();
+    ss.sort();
+    ss.dedup();
     ss.sort_by(|a, b| {
         a.parse::<f64>()
             .unwrap_or(f64::NAN)
             .total_cmp(&b.parse::<f64>().unwrap_or(f64::NAN))
     });
-    let tx = strings(&t, x)?;
-    let txf = f64s(&t, x)?;
-    let ts = strings(&t, "series")?;
-    let tp = f64s(&t, "p")?;
-    let tc = f64s(&t, "change_pct")?;
     let name = |k: &str| short_name(study, k);
     let mut md = format!(
         "## Peak pressure against `{x}`\n\nPeak pressure (MPa) by `{x}` (rows){}, and in \
@@ -270,10 +269,10 @@ pub(super) fn section(cx: &Context, x: &str, series: Option<&str>) -> Result<Sec
         "---:|".repeat(ss.len())
     );
     for xv in &xs {
-        let cells: Vec<String> = ss
+        let row: Vec<String> = ss
             .iter()
             .map(|s| {
-                (0..t.height())
+                (0..cells.len())
                     .find(|&k| tx[k] == *xv && ts[k] == *s)
                     .map_or("–".into(), |k| {
                         if tp[k].is_finite() {
@@ -284,13 +283,13 @@ pub(super) fn section(cx: &Context, x: &str, series: Option<&str>) -> Result<Sec
                     })
             })
             .collect();
-        let _ = writeln!(md, "| {xv} | {} |", cells.join(" | "));
+        let _ = writeln!(md, "| {xv} | {} |", row.join(" | "));
     }
     md.push('\n');
     let lines: Vec<(String, Vec<(f64, f64)>)> = ss
         .iter()
         .map(|s| {
-            let pts = (0..t.height())
+            let pts = (0..cells.len())
                 .filter(|&k| ts[k] == *s && tp[k].is_finite())
                 .map(|k| (txf[k], tp[k]))
                 .collect();
