@@ -1,12 +1,14 @@
 //! The committed reports (`reports/<study>/`) are what the report code renders from their own
 //! `results.csv`: every section of `summary.md` including the findings, except those drawn from
 //! case files (pressure–time curves from the histories, fragmentation frames), and every SVG
-//! except those. This keeps the reports, the study files' findings and the report code in
-//! step without running a case.
+//! except those; and their `results.parquet` has the schema the code writes. This keeps the
+//! reports, the study files' findings and the report code in step without running a case.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::PathBuf;
-use studies::runner::StudyRun;
+use polars::prelude::{DataFrame, DataType, ParquetReader, SerReader};
+use std::path::{Path, PathBuf};
+use studies::case_dir::CaseDir;
+use studies::runner::{CaseResult, StudyRun};
 
 /// Sections drawn from case files, which a results table alone cannot render (by the start of
 /// their heading: `Fragmentation frames of `case`` too).
@@ -132,4 +134,48 @@ fn committed_reports_hold_no_orphan_figures() {
         }
     }
     assert!(orphans.is_empty(), "figures no summary links: {orphans:?}");
+}
+
+/// A table's columns: (name, type), in order.
+fn schema(df: &DataFrame) -> Vec<(String, DataType)> {
+    df.columns()
+        .iter()
+        .map(|c| (c.name().to_string(), c.dtype().clone()))
+        .collect()
+}
+
+fn read_parquet(path: &Path) -> DataFrame {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    ParquetReader::new(file).finish().unwrap()
+}
+
+/// Every committed `reports/<study>/results.parquet` reads back with the schema (column names,
+/// order and types) of the table the code makes for that study today, and the code writes that
+/// schema: a table read from a committed report is the table a fresh run makes. The fresh table
+/// is of cases that did not run, so its types are the code's, not a result's.
+#[test]
+fn committed_parquet_has_the_schema_a_fresh_table_writes() {
+    let out = std::env::temp_dir().join(format!("indent-schema-{}", std::process::id()));
+    for b in studies::builtin::BUILTIN {
+        let study = studies::builtin::load(b.name).unwrap().unwrap();
+        let results: Vec<CaseResult> = study
+            .expand()
+            .unwrap()
+            .iter()
+            .map(|c| CaseResult::could_not_run(c, CaseDir::of(&out, c), "not run".into()))
+            .collect();
+        let fresh = studies::results::table(&study, &results).unwrap();
+        let dir = out.join(b.name);
+        studies::results::write(&fresh, &dir).unwrap();
+        let written = read_parquet(&dir.join("results.parquet"));
+        assert_eq!(schema(&written), schema(&fresh), "{}: as written", b.name);
+        let committed = read_parquet(
+            &PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("../reports")
+                .join(b.name)
+                .join("results.parquet"),
+        );
+        assert_eq!(schema(&committed), schema(&fresh), "{}: committed", b.name);
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }
