@@ -101,12 +101,14 @@ pub fn log_strain(u: &Mat2) -> (Mat2, LogStretch) {
     let l1 = (m + r).max(FLOOR);
     let l2 = (m - r).max(FLOOR);
     let (axes, beta) = if r > 1e-12 * m.abs() {
-        // ln(λ₁/λ₂) through ln_1p keeps β accurate as the eigenvalues approach each other.
-        ((dx / r, off / r), ((l1 - l2) / l2).ln_1p() / (l1 - l2))
+        // β = ln(1 + x)/(x λ₂) with x = (λ₁ − λ₂)/λ₂: accurate as the eigenvalues approach
+        // each other.
+        ((dx / r, off / r), ln_1p_over_x((l1 - l2) / l2) / l2)
     } else {
         ((1.0, 0.0), 1.0 / l1)
     };
-    let alpha = 0.5 * (l1 * l2).ln();
+    let det_minus_one = l1 * l2 - 1.0;
+    let alpha = 0.5 * det_minus_one * ln_1p_over_x(det_minus_one);
     let eps = Mat2::new(alpha + beta * dx, beta * off, beta * off, alpha - beta * dx);
     (
         eps,
@@ -116,6 +118,37 @@ pub fn log_strain(u: &Mat2) -> (Mat2, LogStretch) {
             beta,
         },
     )
+}
+
+/// Below this |x|, [`ln_1p_over_x`] sums its series.
+const LN_SERIES: Real = 1.0 / 64.0;
+
+/// `ln(1 + x) / x` (1 at x = 0). For `|x| ≤ 1/64`, the strains of an ice layer, its Taylor
+/// series to `x⁸/9`: the first term left out, `x⁹/10`, is below 6e-18, under a tenth of the
+/// last bit, and nine multiply-adds cost a fraction of a logarithm (the log strain's two
+/// logarithms were a fifth of a step). Beyond, `ln_1p(x) / x`.
+#[inline(always)]
+pub fn ln_1p_over_x(x: Real) -> Real {
+    if x.abs() <= LN_SERIES {
+        const C: [Real; 9] = [
+            1.0,
+            -1.0 / 2.0,
+            1.0 / 3.0,
+            -1.0 / 4.0,
+            1.0 / 5.0,
+            -1.0 / 6.0,
+            1.0 / 7.0,
+            -1.0 / 8.0,
+            1.0 / 9.0,
+        ];
+        let mut sum = C[8];
+        for c in C[..8].iter().rev() {
+            sum = sum * x + c;
+        }
+        sum
+    } else {
+        x.ln_1p() / x
+    }
 }
 
 impl LogStretch {
@@ -165,6 +198,24 @@ mod tests {
             assert!((eps - want).norm() < 1e-14, "{eps} vs {want}");
             assert!((eps.trace() - u.determinant().ln()).abs() < 1e-14);
         }
+    }
+
+    /// `ln_1p_over_x` equals `ln_1p(x)/x` within 2 ulp (4.4e-16 relative) on both sides of its
+    /// series' reach (|x| = 1/64) and at x = 0, and is continuous there: the series' error, its
+    /// first omitted term x⁹/10 < 6e-18, is below a tenth of the last bit.
+    #[test]
+    fn ln_1p_over_x_matches_the_logarithm() {
+        let mut worst: Real = 0.0;
+        for k in -2000..=2000 {
+            let x = Real::from(k) * (1.2 * LN_SERIES / 2000.0);
+            let want = if x == 0.0 { 1.0 } else { x.ln_1p() / x };
+            let got = ln_1p_over_x(x);
+            worst = worst.max((got - want).abs() / want);
+        }
+        assert!(worst <= 4.4e-16, "worst relative error {worst:e}");
+        let edge = LN_SERIES;
+        let jump = (ln_1p_over_x(edge) - ln_1p_over_x(edge * (1.0 + Real::EPSILON))).abs();
+        assert!(jump <= 4.4e-16, "jump at the series' reach {jump:e}");
     }
 
     /// `LogStretch::biot` is the chain rule of `ln U`: for a symmetric τ and a symmetric

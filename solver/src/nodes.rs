@@ -385,14 +385,8 @@ impl Nodes {
         if m < 2 {
             return 0;
         }
-        let mut parent: Vec<usize> = (0..m).collect();
-        fn root(p: &mut [usize], mut x: usize) -> usize {
-            while p[x] != x {
-                p[x] = p[p[x]];
-                x = p[x];
-            }
-            x
-        }
+        let mut parent: Vec<u32> = (0..m as u32).collect();
+        let root = |p: &mut [u32], x: usize| crate::fracture::topology::find(p, x as u32) as usize;
         for i in 0..m {
             for j in i + 1..m {
                 let (a, b) = (around[i], around[j]);
@@ -408,7 +402,7 @@ impl Nodes {
                 }
                 let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
                 if ri != rj {
-                    parent[ri.max(rj)] = ri.min(rj);
+                    parent[ri.max(rj)] = ri.min(rj) as u32;
                 }
             }
         }

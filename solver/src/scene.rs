@@ -348,6 +348,14 @@ impl Scene {
         self.material.validate().map_err(|e| e.within("material"))?;
         self.plastic.validate().map_err(|e| e.within("plastic"))?;
         self.failure.validate().map_err(|e| e.within("failure"))?;
+        // A disc longer than the layer averages the whole layer: no local check is left.
+        let layer = self.layer.thickness.min(self.layer.half_width);
+        check(
+            "failure.averaging_length",
+            self.failure.averaging_length,
+            |v| v <= layer,
+            "at most the layer's thickness and half_width, m (the disc would hold the whole layer)",
+        )?;
         self.strength
             .curve
             .validate()

@@ -88,7 +88,11 @@ pub struct System {
     /// that make smaller elements shrink the step in proportion.
     step_size_measure: Real,
     dt: Option<Real>,
+    /// The critical frequency the step was estimated from (conforming: with the contact springs
+    /// of the faces then free).
     omega_max: Option<Real>,
+    /// The diagonal contact springs per node when `omega_max` was estimated (conforming).
+    springs_at_estimate: Vec<Real>,
     ledger: Ledger,
     scratch: Scratch,
 }
@@ -128,6 +132,7 @@ impl System {
             step_size_measure: 0.0,
             dt: None,
             omega_max: None,
+            springs_at_estimate: Vec::new(),
             ledger: Ledger::default(),
             scratch: Scratch::default(),
         }
@@ -183,8 +188,8 @@ impl System {
     pub fn enable_contact(&mut self, params: ContactParams, indenter: Option<Indenter>) {
         self.contacts = Some(Contacts::new(params, &self.elements, &self.bonds));
         self.indenter = indenter;
-        // The contact stiffness bounds the step too (System::contact_frequency).
-        self.dt = None;
+        // The contact stiffness bounds the step too (System::critical_time_step).
+        self.invalidate_time_step();
     }
 
     /// Makes the elements elastic–viscoplastic with `plastic` (none: linear elastic).

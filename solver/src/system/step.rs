@@ -13,8 +13,9 @@ use crate::status::Halt;
 /// At the paper's degenerate stop, the fraction of the energy put in that the layer may hold
 /// beyond it before the stop is called a divergence (energy created by an unstable step). Every
 /// genuine stop of the built-in studies holds at most 1.000 times its input (elastic runs exactly
-/// it, dissipating ones less), every blow-up of `stability` on the conforming mesh at least 1.10
-/// times (measured 2026-12-21); 5% lies between with room on both sides.
+/// it, dissipating ones less); the blow-ups of `stability` on the conforming mesh hold 1.9–8.2
+/// times it by this ratio at the stop (1.10–6.3 by their last history row, which comes before
+/// the stop; measured 2026-12-21); 5% lies between with room on both sides.
 const CREATED_AT_STOP: Real = 0.05;
 
 impl System {

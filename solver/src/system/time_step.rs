@@ -42,26 +42,38 @@ impl System {
         dt
     }
 
-    /// The critical step of undamped leapfrog, `2/ω_max`, s: `ω_max` is the larger of the
-    /// bonded assembly's ([`System::estimate_max_frequency`]) and the contact bound
-    /// ([`System::contact_frequency`]).
+    /// The critical step of undamped leapfrog, `2/ω_max`, s.
+    ///
+    /// * Bonded, `ω_max` is the larger of the assembly's ([`System::estimate_max_frequency`])
+    ///   and the contact bound ([`System::contact_frequency`]): a contact replaces the bond of
+    ///   the face it touches.
+    /// * Conforming, contact springs add to the elements' stiffness on the free faces. `ω_max`
+    ///   is the highest frequency of the elements with a spring on every free face, the diagonal
+    ///   springs of [`System::contact_frequency`]'s bound (`k_a = Σ κ L / 2` at node a), found
+    ///   by the same power iteration ([`System::estimate_max_frequency`] with those springs):
+    ///   the springs' largest `k_a / m_a` sits at the surface nodes and the elements' at the
+    ///   interior ones, so the pair is far below the sum `ω_e² + ω_c²` that bounds it. Faces
+    ///   that fracture frees later add their springs through [`System::contact_step_check`].
     pub fn critical_time_step(&mut self) -> Real {
         let w = match self.omega_max {
             Some(w) => w,
             None => {
-                let w = self.estimate_max_frequency();
+                let w = if self.nodes.is_some() {
+                    let springs = self.contact_springs();
+                    let w = self.frequency_with_springs(&springs);
+                    self.springs_at_estimate = springs;
+                    w
+                } else {
+                    self.estimate_max_frequency()
+                };
                 self.omega_max = Some(w);
                 w
             }
         };
-        // Bonded, a contact replaces the bond of the face it touches (the larger frequency);
-        // conforming, contact springs add to the elements' stiffness on free faces, and
-        // λ_max(K_e + K_c) ≤ λ_max(K_e) + λ_max(K_c) in the mass metric.
-        let wc = self.contact_frequency();
         let w = if self.nodes.is_some() {
-            (w * w + wc * wc).sqrt()
+            w
         } else {
-            w.max(wc)
+            w.max(self.contact_frequency())
         };
         if w > 0.0 { 2.0 / w } else { Real::INFINITY }
     }
@@ -85,7 +97,12 @@ impl System {
             return 0.0;
         };
         if let Some(nodes) = self.nodes.as_ref() {
-            return self.contact_frequency_nodes(nodes, &contacts.params);
+            let springs = self.contact_springs();
+            return (0..nodes.len())
+                .filter(|&n| nodes.mass[n] > 0.0)
+                .map(|n| springs[n] / nodes.mass[n])
+                .fold(0.0, Real::max)
+                .sqrt();
         }
         let params = &contacts.params;
         let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
@@ -115,7 +132,8 @@ impl System {
         w2.sqrt()
     }
 
-    /// The contact bound of a conforming continuum, rad/s: contact acts on free faces only (an
+    /// The diagonal contact springs of a conforming continuum, N/m per node (empty without
+    /// contact or nodes), whose largest `k_a / m_a` is its contact bound, rad²/s²: contact acts on free faces only (an
     /// element edge no intact bond covers). A face of length L whose displacement is linear
     /// between its nodes' stores at most `½ κ ∫|u|² ds ≤ ½ κ (L/2)(|u_a|² + |u_b|²)`, with κ the
     /// traction stiffness of [`System::contact_frequency`] (`max(K_n, K_ind/2)/h` for the
@@ -125,11 +143,11 @@ impl System {
     /// support (both nodes held: the base, a symmetry line) are left out: nothing lies beyond
     /// them.
     #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
-    fn contact_frequency_nodes(
-        &self,
-        nodes: &crate::nodes::Nodes,
-        params: &crate::contact::ContactParams,
-    ) -> Real {
+    pub(crate) fn contact_springs(&self) -> Vec<Real> {
+        let (Some(nodes), Some(contacts)) = (self.nodes.as_ref(), self.contacts.as_ref()) else {
+            return Vec::new();
+        };
+        let params = &contacts.params;
         let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
         let el = &self.elements;
         let bonds = &self.bonds;
@@ -161,16 +179,14 @@ impl System {
                 k_node[ids[(k + 1) % 3] as usize] += 0.5 * kappa * len;
             }
         }
-        (0..nodes.len())
-            .filter(|&n| nodes.mass[n] > 0.0)
-            .map(|n| k_node[n] / nodes.mass[n])
-            .fold(0.0, Real::max)
-            .sqrt()
+        k_node
     }
 
     /// Shrinks the step of a conforming continuum if new free faces (cracks, split faces) raised
-    /// the contact bound above what the step allows (it never grows): the critical step from the
-    /// assembly's frequency estimated at the start and the contact bound of the faces now free.
+    /// the contact bound above what the step allows (it never grows). The springs added since
+    /// the estimate, `Δk_a = k_a − k_a⁰ ≥ 0` (all of a node's springs for a node made since),
+    /// raise `ω²` by at most `max_a Δk_a / m_a` (`λ_max(A + B) ≤ λ_max(A) + λ_max(B)`), so the
+    /// critical frequency is taken as `√(ω_max² + max_a Δk_a / m_a)`.
     pub(crate) fn contact_step_check(&mut self) {
         let (Some(dt), Some(w)) = (self.dt, self.omega_max) else {
             return;
@@ -178,8 +194,18 @@ impl System {
         if self.integrator.time_step.is_some() {
             return;
         }
-        let wc = self.contact_frequency();
-        let w = (w * w + wc * wc).sqrt();
+        let Some(nodes) = self.nodes.as_ref() else {
+            return;
+        };
+        let springs = self.contact_springs();
+        let added = (0..springs.len())
+            .filter(|&n| nodes.mass[n] > 0.0)
+            .map(|n| {
+                let before = self.springs_at_estimate.get(n).copied().unwrap_or(0.0);
+                (springs[n] - before).max(0.0) / nodes.mass[n]
+            })
+            .fold(0.0, Real::max);
+        let w = (w * w + added).sqrt();
         if w > 0.0 {
             let allowed = self.integrator.safety_factor
                 * (2.0 / w)
@@ -252,7 +278,7 @@ impl System {
         let probe = self.elements.clone();
         let saved = std::mem::replace(&mut self.elements, probe);
         let w = if self.nodes.is_some() {
-            self.power_iteration_nodes()
+            self.power_iteration_nodes(&[])
         } else {
             self.power_iteration()
         };
@@ -260,11 +286,23 @@ impl System {
         w
     }
 
+    /// The highest natural frequency of a conforming continuum's elements with the diagonal
+    /// springs `springs` (N/m per node, each acting on both components) added, rad/s: the power
+    /// iteration of [`System::estimate_max_frequency`] with `K + diag(springs)`.
+    fn frequency_with_springs(&mut self, springs: &[Real]) -> Real {
+        let probe = self.elements.clone();
+        let saved = std::mem::replace(&mut self.elements, probe);
+        let w = self.power_iteration_nodes(springs);
+        self.elements = saved;
+        w
+    }
+
     /// The power iteration of [`System::estimate_max_frequency`] on the nodes of a conforming
     /// continuum: nodal displacement vectors, the lumped mass, the stiffness pass on the elements
-    /// placed from them, its forces mapped onto the nodes.
+    /// placed from them, its forces mapped onto the nodes, plus the diagonal `springs` (N/m per
+    /// node; none if empty).
     #[allow(clippy::needless_range_loop)] // parallel arrays indexed together
-    fn power_iteration_nodes(&mut self) -> Real {
+    fn power_iteration_nodes(&mut self, springs: &[Real]) -> Real {
         let Some(mut nodes) = self.nodes.take() else {
             return 0.0;
         };
@@ -301,7 +339,8 @@ impl System {
             nodes.scatter(&self.elements);
             let mut rq = 0.0;
             for i in 0..n {
-                let f = nodes.force[i];
+                let spring = springs.get(i).copied().unwrap_or(0.0);
+                let f = nodes.force[i] - u[i] * (spring * eps);
                 rq -= u[i].dot(&f) / eps;
                 u[i] = if nodes.mass[i] > 0.0 {
                     -f / (nodes.mass[i] * eps)
