@@ -1,7 +1,8 @@
 //! The folder of one case, and the cache: the one place that knows its files and its key.
 //!
-//! The cache key of a case is [`case_hash`]: a hash of its resolved scene ([`canonical`]) and of
-//! the solver ([`SOLVER_VERSION`], with a fingerprint of the solver's source).
+//! The cache key of a case is [`case_hash`] ([`crate::case_key`]): a hash of its resolved scene
+//! ([`canonical`]) and of the solver ([`SOLVER_VERSION`], with a fingerprint of the solver's
+//! source).
 //!
 //! A case folder holds `case.toml` (the resolved scene), `history.csv`, `summary.json` and
 //! `frames/`: `frame_T.svg` (fragments coloured), `frame_T_stress.svg` (von Mises stress),
@@ -11,8 +12,8 @@
 //! `summary.json` exists with the current hash and the frames asked for exist
 //! ([`CaseDir::cached`]). A study killed part way therefore loses no finished case.
 
+pub use crate::case_key::{SOLVER_VERSION, canonical, case_hash};
 use crate::frames::{self, SvgOptions};
-use crate::hash;
 use crate::study::CaseSpec;
 use anyhow::{Context, Result};
 use polars::prelude::{CsvReadOptions, DataFrame, DataType, SerReader};
@@ -22,29 +23,6 @@ use solver::simulation::{Counters, Peak};
 use solver::{Outcome, Scene, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// The solver version that case hashes include: the crate version (shared by the workspace) plus
-/// a fingerprint of the solver's source, so that any change to the physics invalidates the cache.
-pub const SOLVER_VERSION: &str = concat!(
-    env!("CARGO_PKG_VERSION"),
-    "+src.",
-    env!("SOLVER_FINGERPRINT")
-);
-
-/// The canonical text a case hash covers: the resolved scene as TOML (fields in declaration
-/// order, floats in shortest round-trip form) without `run.frames` (frames observe, they do not
-/// change results), then the solver version.
-pub fn canonical(scene: &Scene) -> String {
-    let mut s = scene.clone();
-    s.run.frames.clear();
-    let text = toml::to_string(&s).unwrap_or_else(|e| format!("unserialisable scene: {e}"));
-    format!("{text}\n# solver {SOLVER_VERSION}\n")
-}
-
-/// The content hash of a case: [`hash::fnv1a_hex`] of [`canonical`].
-pub fn case_hash(scene: &Scene) -> String {
-    hash::fnv1a_hex(canonical(scene).as_bytes())
-}
 
 /// Which study case a summary belongs to (absent for `indent run`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -88,7 +66,7 @@ impl Summary {
             peak: outcome.peak,
             counters: outcome.counters,
             last: outcome.history.last().copied().unwrap_or_default(),
-            solver_version: crate::case_dir::SOLVER_VERSION.to_string(),
+            solver_version: SOLVER_VERSION.to_string(),
         }
     }
 }

@@ -27,20 +27,9 @@
 
 use crate::figures::{self, Context, Section};
 use crate::results::{f64s, strings};
-use crate::study::StudyDef;
+pub use crate::study::FindingsError;
+use crate::study::{StudyDef, StudyError};
 use polars::prelude::DataFrame;
-
-/// A placeholder in a study's findings could not be rendered.
-#[derive(Debug, thiserror::Error)]
-#[error("study `{study}`: findings placeholder `{{{placeholder}}}`: {message}")]
-pub struct FindingsError {
-    /// The study.
-    pub study: String,
-    /// The placeholder, without its braces.
-    pub placeholder: String,
-    /// What is wrong.
-    pub message: String,
-}
 
 /// The named values of every figure section of `study` over the results table `df` (sections are
 /// rendered without histories or frames, which no named value needs).
@@ -79,6 +68,19 @@ pub fn check(study: &StudyDef) -> Result<(), FindingsError> {
         message: format!("{e:#}"),
     })?;
     substitute(study, &schema, &[], true).map(drop)
+}
+
+/// `study` (as [`StudyDef::parse`] or [`StudyDef::load`] read it) once its findings pass
+/// [`check`]; a bad placeholder is [`StudyError::Findings`], naming the file, the study and the
+/// placeholder. Every command that reads a study file calls this before anything runs.
+pub fn checked(study: StudyDef) -> Result<StudyDef, StudyError> {
+    match check(&study) {
+        Ok(()) => Ok(study),
+        Err(source) => Err(StudyError::Findings {
+            file: study.origin.clone(),
+            source,
+        }),
+    }
 }
 
 /// [`render`], or with `dry` only [`check`] (every reference evaluates to 1).

@@ -7,7 +7,6 @@
 //! the local runner's, so a study computed as a Slurm array is collected by the plain rerun.
 
 use crate::guard;
-use crate::runner::RunOptions;
 use crate::study::{CaseSpec, StudyDef, case_hash};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -170,15 +169,23 @@ pub enum ManifestError {
 }
 
 impl Manifest {
-    /// The manifest of `cases` of `study`, run with `options` (frames).
-    pub fn new(study: &StudyDef, cases: &[CaseSpec], options: &RunOptions) -> Self {
+    /// The manifest of `cases` of `study`, with the frames every case takes: `frames` (at
+    /// `frame_times`, else each scene's own) and a final frame if `final_frame` (the run
+    /// options' fields of these names, [`crate::runner::RunOptions`], which sits a layer above).
+    pub fn new(
+        study: &StudyDef,
+        cases: &[CaseSpec],
+        frames: bool,
+        frame_times: &[f64],
+        final_frame: bool,
+    ) -> Self {
         Self {
             study: study.name.clone(),
             origin: study.origin.clone(),
             solver_version: crate::case_dir::SOLVER_VERSION.to_string(),
-            frames: options.frames,
-            frame_times: options.frame_times.clone(),
-            final_frame: options.final_frame,
+            frames,
+            frame_times: frame_times.to_vec(),
+            final_frame,
             cases: cases
                 .iter()
                 .map(|c| ManifestCase {

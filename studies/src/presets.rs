@@ -14,7 +14,7 @@
 //! keys the case cache to the code, and a preset's values reach a case only through its resolved
 //! scene, which its hash covers.
 
-use crate::case::SceneError;
+use crate::scene::SceneError;
 use solver::Scene;
 use std::path::Path;
 
@@ -53,7 +53,7 @@ fn calibrated_from(name: &str, text: &str) -> Result<Option<Scene>, SceneError> 
     else {
         return Ok(None);
     };
-    let mut scene = crate::case::parse_scene(text, Path::new(CALIBRATED_FILE))?;
+    let mut scene = crate::scene::parse_scene(text, Path::new(CALIBRATED_FILE))?;
     scene.indenter.width = paper.indenter.width;
     Ok(Some(scene))
 }

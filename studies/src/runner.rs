@@ -11,7 +11,7 @@
 
 use crate::case::CaseOptions;
 use crate::case_dir::{CaseDir, CaseMeta, Summary};
-use crate::figures::Figure;
+use crate::report_spec::Figure;
 use crate::status::CaseStatus;
 use crate::study::{CaseSpec, StudyDef};
 use anyhow::{Context, Result};

@@ -37,8 +37,8 @@
 //! later. A value that is a table replaces the whole sub-table (that is how tagged enums such as
 //! `numerics.damping = { kind = "local", alpha = 0.8 }` are switched).
 
-pub use crate::case_dir::{SOLVER_VERSION, canonical, case_hash};
-use serde::{Deserialize, Serialize};
+pub use crate::case_key::{SOLVER_VERSION, canonical, case_hash};
+use serde::Deserialize;
 use solver::InvalidField;
 use solver::Scene;
 use std::path::Path;
@@ -160,7 +160,7 @@ pub enum StudyError {
         /// The file.
         file: String,
         /// The study and the placeholder.
-        source: crate::findings::FindingsError,
+        source: FindingsError,
     },
     /// A report figure that names something the study does not have.
     #[error("study {file}: report figure `{figure}`: {message}")]
@@ -174,15 +174,19 @@ pub enum StudyError {
     },
 }
 
-pub use crate::figures::Figure;
+pub use crate::report_spec::{Figure, ReportSpec};
 
-/// What the report shows.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReportSpec {
-    /// Figures, in order (default: pressure–time only).
-    #[serde(default)]
-    pub figures: Vec<Figure>,
+/// A placeholder in a study's findings could not be rendered. It is the findings' error
+/// ([`crate::findings`] renders and checks them); it lives here because [`StudyError`] carries it.
+#[derive(Debug, thiserror::Error)]
+#[error("study `{study}`: findings placeholder `{{{placeholder}}}`: {message}")]
+pub struct FindingsError {
+    /// The study.
+    pub study: String,
+    /// The placeholder, without its braces.
+    pub placeholder: String,
+    /// What is wrong.
+    pub message: String,
 }
 
 /// The file as written.
@@ -278,8 +282,13 @@ impl StudyDef {
         Self::parse(&text, &file, &stem)
     }
 
-    /// Parses study TOML. `origin` names it in errors; `default_name` is used when the file has
-    /// no `name`.
+    /// Parses study TOML and checks it against the scene and itself: keys, types, axes,
+    /// exclusions and the axes the report's figures name. `origin` names it in errors;
+    /// `default_name` is used when the file has no `name`.
+    ///
+    /// The findings' placeholders name results columns and figure values, which belong to
+    /// higher layers: [`crate::findings::checked`] checks them, and every command that reads a
+    /// study calls it before anything runs.
     pub fn parse(text: &str, origin: &str, default_name: &str) -> Result<Self, StudyError> {
         let file = origin.to_string();
         let raw: RawStudy = toml::from_str(text).map_err(|e| StudyError::Parse {
@@ -402,20 +411,18 @@ impl StudyDef {
             report,
         };
         study.check_figures()?;
-        crate::findings::check(&study).map_err(|source| StudyError::Findings {
-            file: study.origin.clone(),
-            source,
-        })?;
         Ok(study)
     }
 
+    /// Every report figure names axes the study has ([`Figure::check`]).
     fn check_figures(&self) -> Result<(), StudyError> {
         for fig in &self.report.figures {
-            crate::figures::check(fig, self).map_err(|message| StudyError::Figure {
-                file: self.origin.clone(),
-                figure: fig.kind(),
-                message,
-            })?;
+            fig.check(|key| self.axis(key).is_some())
+                .map_err(|message| StudyError::Figure {
+                    file: self.origin.clone(),
+                    figure: fig.kind(),
+                    message,
+                })?;
         }
         Ok(())
     }

@@ -40,7 +40,7 @@ fn smoke_with(findings: &str) -> Result<StudyDef, studies::study::StudyError> {
         "findings = \"{findings}\"\n{}",
         studies::builtin::find("smoke").unwrap().text
     );
-    StudyDef::parse(&text, "smoke.toml", "smoke")
+    StudyDef::parse(&text, "smoke.toml", "smoke").and_then(studies::findings::checked)
 }
 
 /// Placeholders select rows by axis short names (numbers compare as numbers), aggregate, do

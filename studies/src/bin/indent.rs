@@ -389,7 +389,7 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
             }
         }
     };
-    let mut def = match loaded {
+    let mut def = match loaded.and_then(studies::findings::checked) {
         Ok(d) => d,
         Err(e) => return Ok(bad_input(&e.to_string())),
     };
@@ -468,7 +468,13 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         None => {}
     }
     if a.plan || a.slurm {
-        let manifest = studies::plan::Manifest::new(&def, &cases, &options);
+        let manifest = studies::plan::Manifest::new(
+            &def,
+            &cases,
+            options.frames,
+            &options.frame_times,
+            options.final_frame,
+        );
         let path = manifest.write(&out)?;
         if !a.quiet || a.plan {
             print_plan(&manifest, &path);

@@ -13,10 +13,9 @@
 //! predicts at x*. The calibrated preset is then checked by the `size-effect` study, which runs
 //! it unchanged at all three widths.
 
-use super::{Context, Section, group_rows, mean, require_axis, short_name, sorted_values, trend};
+use super::{Context, Section, group_rows, mean, short_name, sorted_values, trend};
 use crate::reference::PAPER;
 use crate::results::{f64s, opt_f64s, strings};
-use crate::study::StudyDef;
 use anyhow::{Result, bail};
 use std::fmt::Write as _;
 
@@ -72,12 +71,6 @@ pub fn log_linear(points: &[(f64, f64)]) -> Option<(f64, f64, f64)> {
 pub fn best_x(fits: &[WidthFit]) -> Option<f64> {
     let sbb: f64 = fits.iter().map(|f| f.b * f.b).sum();
     (sbb > 0.0).then(|| fits.iter().map(|f| f.b * (f.paper.ln() - f.a)).sum::<f64>() / sbb)
-}
-
-/// The study-file entry names the calibrated axis; the study must vary the indenter width too.
-pub(super) fn check(study: &StudyDef, x: &str) -> Result<(), String> {
-    require_axis(study, x)?;
-    require_axis(study, "indenter.width")
 }
 
 /// The calibration section and its figure (each width's peak against x with the paper's value).

@@ -1,10 +1,12 @@
-//! The report's figures, one module per figure kind. Each module owns everything about its kind:
-//! the check of its study-file entry (which axes it names), its `summary.md` section (tables at
-//! fixed precision), its SVG (plotters, errors returned, never unwrapped) and the named values it
-//! exports to the findings (`{convergence.order:.2}`, see [`crate::findings`]).
+//! The report's figures, one module per figure kind. Each module owns how its kind is drawn: its
+//! `summary.md` section (tables at fixed precision), its SVG (plotters, errors returned, never
+//! unwrapped) and the named values it exports to the findings (`{convergence.order:.2}`, see
+//! [`crate::findings`]).
 //!
-//! [`Figure`] is the study file's `[report] figures` entry; [`check`] and [`section`] are the one
-//! place that dispatches on it. Plotting helpers shared by several figures live in [`plot`].
+//! [`Figure`] is the study file's `[report] figures` entry; it lives with the study file's syntax
+//! ([`crate::report_spec`], which also checks the axes an entry names, so that reading a study
+//! needs nothing of this layer). [`section`] is the one place that dispatches on it. Plotting
+//! helpers shared by several figures live in [`plot`].
 
 pub mod calibration;
 pub mod convergence;
@@ -17,74 +19,12 @@ pub mod speed_accuracy;
 pub mod stability;
 pub mod trend;
 
+pub use crate::report_spec::Figure;
 use crate::results::strings;
 use crate::runner::CaseResult;
 use crate::study::StudyDef;
 use anyhow::Result;
 use polars::prelude::{DataFrame, SortOptions};
-use serde::{Deserialize, Serialize};
-
-/// A figure of the report (one module each).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Figure {
-    /// Pressure–time curves of every case (the paper's Fig. 9).
-    PressureTime,
-    /// Peak pressure against contact area, log–log, with the paper's points and field curves.
-    PressureArea,
-    /// Mesh convergence: the peak pressure against the fine element size h with the observed order.
-    Convergence,
-    /// Error against wall time and element-steps, with the Pareto front.
-    SpeedAccuracy,
-    /// Status of every case over two axes.
-    Stability {
-        /// Axis along x.
-        x: String,
-        /// Axis along y.
-        y: String,
-    },
-    /// The peak pressure against one axis, one line per value of another.
-    Trend {
-        /// Axis along x.
-        x: String,
-        /// Axis giving one line per value (optional).
-        series: Option<String>,
-    },
-    /// Element maps of each case's last frame: fragments and von Mises stress; with `case`,
-    /// every frame of that one case in time order (`frames_<case>.svg`).
-    Frames {
-        /// The id of the case whose frames are shown in sequence (optional).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        case: Option<String>,
-    },
-    /// Calibration against the paper's three peaks over one parameter axis: each width's peak
-    /// against the parameter, a log-linear fit per width, the parameter that minimises the
-    /// squared log errors of all three together, and the sensitivity `d ln p / dx`.
-    Calibration {
-        /// The calibrated parameter (an axis of the study).
-        x: String,
-    },
-    /// Limit loads: pressure over Prandtl's `c N_c` against penetration, and the plateau
-    /// against the fine element size per series, with the observed order.
-    LimitLoad,
-}
-
-impl Figure {
-    /// The kind as written in study files.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Figure::PressureTime => "pressure-time",
-            Figure::PressureArea => "pressure-area",
-            Figure::Convergence => "convergence",
-            Figure::SpeedAccuracy => "speed-accuracy",
-            Figure::Stability { .. } => "stability",
-            Figure::Trend { .. } => "trend",
-            Figure::Frames { .. } => "frames",
-            Figure::Calibration { .. } => "calibration",
-            Figure::LimitLoad => "limit-load",
-        }
-    }
-}
 
 /// What a figure section is rendered from.
 #[derive(Clone, Copy)]
@@ -120,26 +60,6 @@ impl Section {
     }
 }
 
-/// Checks a figure entry against its study (the axes it names exist); the message says what is
-/// wrong.
-pub fn check(figure: &Figure, study: &StudyDef) -> Result<(), String> {
-    match figure {
-        Figure::Stability { x, y } => stability::check(study, x, y),
-        Figure::Trend { x, series } => trend::check(study, x, series.as_deref()),
-        Figure::Calibration { x } => calibration::check(study, x),
-        Figure::PressureTime
-        | Figure::PressureArea
-        | Figure::Convergence
-        | Figure::SpeedAccuracy
-        | Figure::Frames { case: None }
-        | Figure::LimitLoad => Ok(()),
-        Figure::Frames { case: Some(id) } if id.is_empty() => {
-            Err("`case` names no case (an empty id)".into())
-        }
-        Figure::Frames { case: Some(_) } => Ok(()),
-    }
-}
-
 /// Renders a figure's section.
 pub fn section(figure: &Figure, cx: &Context) -> Result<Section> {
     match figure {
@@ -152,14 +72,6 @@ pub fn section(figure: &Figure, cx: &Context) -> Result<Section> {
         Figure::Frames { case } => frames::section(cx, case.as_deref()),
         Figure::Calibration { x } => calibration::section(cx, x),
         Figure::LimitLoad => limit_load::section(cx),
-    }
-}
-
-/// `Err` naming `key` unless it is an axis of `study`.
-fn require_axis(study: &StudyDef, key: &str) -> Result<(), String> {
-    match study.axis(key) {
-        Some(_) => Ok(()),
-        None => Err(format!("`{key}` is not an axis of the study")),
     }
 }
 

@@ -2,10 +2,9 @@
 //! too).
 
 use super::plot::{LABEL, SIZE, TITLE, err, light_grid, rgb};
-use super::{Context, Section, require_axis, short_name, sorted_values};
+use super::{Context, Section, short_name, sorted_values};
 use crate::results::{statuses, strings};
 use crate::status::CaseStatus;
-use crate::study::StudyDef;
 use anyhow::Result;
 use plotters::prelude::*;
 use solver::Status;
@@ -107,12 +106,6 @@ fn label_at(labels: &[String], v: f64) -> String {
     } else {
         String::new()
     }
-}
-
-/// The study-file entry names two axes.
-pub(super) fn check(study: &StudyDef, x: &str, y: &str) -> Result<(), String> {
-    require_axis(study, x)?;
-    require_axis(study, y)
 }
 
 /// The section: the status map as a table (rows `y`, columns `x`) and the figure.

@@ -5,9 +5,8 @@ use super::plot::{
     LABEL, LOG_LABELS, SIZE, TITLE, err, finite_range, legend, light_grid, log_range, log_tick,
     series_colour, tick, zero_range,
 };
-use super::{Context, Section, group_rows, mean, require_axis, short_name, sorted_values};
+use super::{Context, Section, group_rows, mean, short_name, sorted_values};
 use crate::results::{f64s, opt_f64s, strings};
-use crate::study::StudyDef;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -142,12 +141,6 @@ pub fn render_lines(
         root.present().map_err(err)?;
     }
     Ok(svg)
-}
-
-/// The study-file entry names an axis and optionally a series axis.
-pub(super) fn check(study: &StudyDef, x: &str, series: Option<&str>) -> Result<(), String> {
-    require_axis(study, x)?;
-    series.map_or(Ok(()), |s| require_axis(study, s))
 }
 
 /// The section: the mean peak per (x, series) cell with its change from the largest x, and the
