@@ -16,12 +16,13 @@ pub use crate::case_key::{SOLVER_VERSION, canonical, case_hash};
 use crate::frames::{self, SvgOptions};
 use crate::study::CaseSpec;
 use anyhow::{Context, Result};
-use polars::prelude::{CsvReadOptions, DataFrame, DataType, SerReader};
+use polars::prelude::{
+    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, SerReader, SerWriter,
+};
 use serde::{Deserialize, Serialize};
 use solver::observer::{Frame, HistoryRow};
 use solver::simulation::{Counters, Peak};
 use solver::{Outcome, Scene, Status};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Which study case a summary belongs to (absent for `indent run`).
@@ -71,37 +72,71 @@ impl Summary {
     }
 }
 
-/// The history as CSV (one header line, full precision). The columns are the fields of
-/// [`HistoryRow`] in declaration order, read through serde, so fields the solver adds appear
-/// without a change here.
-pub fn history_csv(rows: &[HistoryRow]) -> String {
+/// The history as CSV (one header line, full precision), written by polars' CSV writer as
+/// `results.csv` is. The columns are the fields of [`HistoryRow`] in declaration order, read
+/// through serde, so fields the solver adds appear without a change here: float fields as f64
+/// (positional, Rust's shortest round-trip form: `0.0000001`, never `1e-7`), integer fields as
+/// integers. A history without rows is the header `time` alone.
+pub fn history_csv(rows: &[HistoryRow]) -> Result<String> {
     let tables: Vec<toml::Table> = rows
         .iter()
         .filter_map(|r| toml::Table::try_from(r).ok())
         .collect();
-    let Some(first) = tables.first() else {
-        return String::from("time\n");
-    };
-    let keys: Vec<&String> = first.keys().collect();
-    let mut s = keys
-        .iter()
-        .map(|k| k.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    s.push('\n');
-    for t in &tables {
-        let line: Vec<String> = keys
-            .iter()
-            .map(|k| match t.get(k.as_str()) {
-                Some(toml::Value::Float(f)) => format!("{f}"),
-                Some(toml::Value::Integer(i)) => i.to_string(),
-                Some(v) => v.to_string(),
-                None => String::new(),
-            })
-            .collect();
-        let _ = writeln!(s, "{}", line.join(","));
+    let mut columns = Vec::new();
+    match tables.first() {
+        None => columns.push(Column::new("time".into(), Vec::<f64>::new())),
+        Some(first) => {
+            for key in first.keys() {
+                let values: Vec<Option<&toml::Value>> =
+                    tables.iter().map(|t| t.get(key.as_str())).collect();
+                columns.push(history_column(key, &values));
+            }
+        }
     }
-    s
+    let mut df = DataFrame::new_infer_height(columns).context("the history as a table")?;
+    let mut csv = Vec::new();
+    CsvWriter::new(&mut csv)
+        .include_header(true)
+        .with_float_scientific(Some(false))
+        .finish(&mut df)
+        .context("encoding history.csv")?;
+    String::from_utf8(csv).context("history.csv as text")
+}
+
+/// One history field as a column: f64 if every row has a float there, i64 if every row has an
+/// integer, else the values' TOML text (a missing value is a null, an empty field).
+fn history_column(key: &str, values: &[Option<&toml::Value>]) -> Column {
+    use toml::Value;
+    if let Some(v) = values
+        .iter()
+        .map(|v| match v {
+            Some(Value::Float(f)) => Some(*f),
+            _ => None,
+        })
+        .collect::<Option<Vec<f64>>>()
+    {
+        return Column::new(key.into(), v);
+    }
+    if let Some(v) = values
+        .iter()
+        .map(|v| match v {
+            Some(Value::Integer(i)) => Some(*i),
+            _ => None,
+        })
+        .collect::<Option<Vec<i64>>>()
+    {
+        return Column::new(key.into(), v);
+    }
+    let text: Vec<Option<String>> = values
+        .iter()
+        .map(|v| match v {
+            Some(Value::Float(f)) => Some(format!("{f}")),
+            Some(Value::Integer(i)) => Some(i.to_string()),
+            Some(v) => Some(v.to_string()),
+            None => None,
+        })
+        .collect();
+    Column::new(key.into(), text)
 }
 
 /// Writes `contents` to `path` atomically: a temporary file in the same folder, then a rename.
@@ -229,7 +264,10 @@ impl CaseDir {
 
     /// Writes `history.csv`.
     pub fn write_history(&self, rows: &[HistoryRow]) -> Result<()> {
-        write_atomic(&self.path.join("history.csv"), history_csv(rows).as_bytes())
+        write_atomic(
+            &self.path.join("history.csv"),
+            history_csv(rows)?.as_bytes(),
+        )
     }
 
     /// Writes `summary.json` (last: its presence marks a finished case).
@@ -343,6 +381,92 @@ fn read_frame(path: &Path) -> Result<Frame> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fmt::Write as _;
+
+    /// The history as the earlier hand-written CSV wrote it (through `toml::Table`, floats with
+    /// `{}`), kept here to hold [`history_csv`] to the same bytes, so that every `history.csv`
+    /// in a cached case folder is what a fresh run writes.
+    fn history_csv_by_hand(rows: &[HistoryRow]) -> String {
+        let tables: Vec<toml::Table> = rows
+            .iter()
+            .filter_map(|r| toml::Table::try_from(r).ok())
+            .collect();
+        let Some(first) = tables.first() else {
+            return String::from("time\n");
+        };
+        let keys: Vec<&String> = first.keys().collect();
+        let mut s = keys
+            .iter()
+            .map(|k| k.as_str())
+            .collect::<Vec<_>>()
+            .join(",");
+        s.push('\n');
+        for t in &tables {
+            let line: Vec<String> = keys
+                .iter()
+                .map(|k| match t.get(k.as_str()) {
+                    Some(toml::Value::Float(f)) => format!("{f}"),
+                    Some(toml::Value::Integer(i)) => i.to_string(),
+                    Some(v) => v.to_string(),
+                    None => String::new(),
+                })
+                .collect();
+            let _ = writeln!(s, "{}", line.join(","));
+        }
+        s
+    }
+
+    /// polars' CSV writer gives the very bytes of the hand-written one: tiny and huge floats
+    /// positional, negative zero, non-finite values, integers; no rows is the header `time`.
+    #[test]
+    fn history_csv_keeps_the_bytes_of_the_hand_written_csv() {
+        let mut rows = Vec::new();
+        for (k, v) in [
+            0.0,
+            -0.0,
+            1e-7,
+            2.5e-300,
+            1e20,
+            -123.456,
+            0.1 + 0.2,
+            f64::NAN,
+            f64::INFINITY,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            rows.push(HistoryRow {
+                time: k as f64 * 1e-4,
+                pressure: v,
+                plastic: -v / 3.0,
+                balance_error: v * 1e-9,
+                bonds_broken: k as u64 * 1_000_003,
+                splits: k as u64,
+                ..HistoryRow::default()
+            });
+        }
+        assert_eq!(history_csv(&rows).unwrap(), history_csv_by_hand(&rows));
+        assert_eq!(history_csv(&[]).unwrap(), history_csv_by_hand(&[]));
+        assert_eq!(history_csv(&[]).unwrap(), "time\n");
+        // And it reads back as the values written.
+        let dir = std::env::temp_dir().join(format!("indent-history-rt-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let case = CaseDir::new(&dir);
+        case.write_history(&rows).unwrap();
+        let df = case.read_history().unwrap().unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let p: Vec<u64> = df
+            .column("pressure")
+            .unwrap()
+            .f64()
+            .unwrap()
+            .iter()
+            .map(|v| v.unwrap().to_bits())
+            .collect();
+        let want: Vec<u64> = rows.iter().map(|r| r.pressure.to_bits()).collect();
+        assert_eq!(p[..7], want[..7]);
+        assert!(f64::from_bits(p[7]).is_nan() && f64::from_bits(p[8]) == f64::INFINITY);
+    }
 
     /// A history column that stays at zero for more rows than CSV type inference samples (here
     /// 300 rows, the plastic dissipation of an elastic start) and then turns fractional is read

@@ -11,6 +11,14 @@
 //! layer with clipped slivers at its far sides up to half again (`estimate_matches_the_mesh`
 //! measures both). That is accurate enough for a guard whose limit is a factor 15 above the
 //! finest built-in study, and for cost estimates.
+//!
+//! The rule is written here a second time because the solver keeps it private (`Tree::too_coarse`
+//! and `Tree::sliver` in `solver/src/mesh/quadtree.rs`) and offers only `quadtree_layer`, which
+//! builds the mesh this guard must not build. One home would need a solver function that counts
+//! without building, e.g. `QuadtreeSpec::count_leaves_unbalanced(&self, bound: u64) -> Result<u64,
+//! u64>` (the leaves before 2:1 balancing, stopping past `bound`), or the predicate itself,
+//! `QuadtreeSpec::splits(&self, x: i64, v: i64, size: i64) -> bool` with the lattice extent
+//! `QuadtreeSpec::lattice_domain`.
 
 use crate::study::{CaseSpec, StudyDef, format_number};
 use solver::Scene;

@@ -5,6 +5,11 @@
 //! The manifest lists, for each index, the case id, its content hash (the cache key) and the
 //! resolved scene. A case run from it lands in the same folder (`<out>/cases/<id>/`) and cache as
 //! the local runner's, so a study computed as a Slurm array is collected by the plain rerun.
+//!
+//! The stable-step estimate ([`time_step`]) is the harness's own: the solver finds its step by
+//! power iteration on the assembled system (`System::time_step`, after `Simulation::new` has
+//! meshed the scene), and has no estimate from the scene alone. One home would need a solver
+//! function such as `Scene::estimated_time_step(&self) -> Real`, without meshing.
 
 use crate::guard;
 use crate::study::{CaseSpec, StudyDef, case_hash};
