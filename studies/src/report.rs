@@ -29,20 +29,75 @@ pub struct ReportOptions {
     pub command: String,
 }
 
-/// Writes the whole report; returns the path of `summary.md`.
-pub fn write(study: &StudyDef, run: &StudyRun, options: &ReportOptions) -> Result<PathBuf> {
+/// What [`write`] did.
+#[derive(Clone, Debug)]
+pub struct Written {
+    /// The path of `summary.md`.
+    pub summary: PathBuf,
+    /// The folder already held this report and nothing was written: no result moved (the new
+    /// results equal the old ones in every column but the timing ones,
+    /// [`results::same_results`]) and the report rendered with the old timings is, file for
+    /// file, the one there.
+    pub unchanged: bool,
+}
+
+/// Writes the whole report, unless the folder already holds it with the same results: then
+/// every file is left as it is (bytes and modification times), so that rerunning a study whose
+/// results did not move leaves a checkout clean although the wall times differ. Where a result
+/// moved, or anything else the report shows (the findings' text, a figure's drawing, the
+/// command), the report is written with the new results, timings and all.
+pub fn write(study: &StudyDef, run: &StudyRun, options: &ReportOptions) -> Result<Written> {
     let dir = &options.dir;
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let df = results::table(study, &run.results)?;
-    results::write(&df, dir)?;
     let histories = results::histories(&run.results)?;
-    let (md, svgs) = render(study, run, &df, &histories, &options.command)?;
-    for (name, svg) in &svgs {
-        write_atomic(&dir.join(name), svg.as_bytes())?;
+    let summary = dir.join("summary.md");
+    let old = dir.join("results.parquet");
+    if let Some(old) = old
+        .is_file()
+        .then(|| results::read_parquet(&old).ok())
+        .flatten()
+        && results::same_results(&old, &df)
+    {
+        let kept = results::with_timings_of(&df, &old)?;
+        let files = files(study, run, &kept, &histories, &options.command)?;
+        if files
+            .iter()
+            .all(|(name, bytes)| std::fs::read(dir.join(name)).is_ok_and(|b| b == *bytes))
+        {
+            return Ok(Written {
+                summary,
+                unchanged: true,
+            });
+        }
     }
-    let path = dir.join("summary.md");
-    write_atomic(&path, md.as_bytes())?;
-    Ok(path)
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    for (name, bytes) in files(study, run, &df, &histories, &options.command)? {
+        write_atomic(&dir.join(name), &bytes)?;
+    }
+    Ok(Written {
+        summary,
+        unchanged: false,
+    })
+}
+
+/// Every file of the report as `(name, bytes)`, in the order they are written: the results,
+/// the figures, then `summary.md`.
+fn files(
+    study: &StudyDef,
+    run: &StudyRun,
+    df: &DataFrame,
+    histories: &DataFrame,
+    command: &str,
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let (parquet, csv) = results::encode(df)?;
+    let (md, svgs) = render(study, run, df, histories, command)?;
+    let mut files = vec![
+        ("results.parquet".to_string(), parquet),
+        ("results.csv".to_string(), csv),
+    ];
+    files.extend(svgs.into_iter().map(|(name, svg)| (name, svg.into_bytes())));
+    files.push(("summary.md".to_string(), md.into_bytes()));
+    Ok(files)
 }
 
 /// Renders `summary.md` and the figures (`(file name, SVG)`), without touching the disk except to

@@ -9,7 +9,8 @@ use crate::status::CaseStatus;
 use crate::study::{StudyDef, id_value};
 use anyhow::{Context, Result};
 use polars::prelude::{
-    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, ParquetWriter, SerReader, SerWriter,
+    Column, CsvReadOptions, CsvWriter, DataFrame, DataType, ParquetReader, ParquetWriter,
+    SerReader, SerWriter,
 };
 use std::path::Path;
 use toml::Value;
@@ -220,19 +221,76 @@ pub fn read_csv(path: &Path) -> Result<DataFrame> {
 /// Writes the table as `results.parquet` and `results.csv` in `dir` (atomically).
 pub fn write(df: &DataFrame, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let (parquet, csv) = encode(df)?;
+    crate::case_dir::write_atomic(&dir.join("results.parquet"), &parquet)?;
+    crate::case_dir::write_atomic(&dir.join("results.csv"), &csv)?;
+    Ok(())
+}
+
+/// The bytes of `results.parquet` and `results.csv` for the table, as [`write`] writes them.
+pub fn encode(df: &DataFrame) -> Result<(Vec<u8>, Vec<u8>)> {
     let mut df = df.clone();
     let mut parquet = Vec::new();
     ParquetWriter::new(&mut parquet)
         .finish(&mut df)
         .context("encoding results.parquet")?;
-    crate::case_dir::write_atomic(&dir.join("results.parquet"), &parquet)?;
     let mut csv = Vec::new();
     CsvWriter::new(&mut csv)
         .include_header(true)
         .finish(&mut df)
         .context("encoding results.csv")?;
-    crate::case_dir::write_atomic(&dir.join("results.csv"), &csv)?;
-    Ok(())
+    Ok((parquet, csv))
+}
+
+/// Reads a `results.parquet` (exact: every value as it was written).
+pub fn read_parquet(path: &Path) -> Result<DataFrame> {
+    let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
+    ParquetReader::new(file)
+        .finish()
+        .with_context(|| format!("reading {}", path.display()))
+}
+
+/// The two tables hold the same results: the same columns in the same order with the same types,
+/// and in every column but the [`TIMING_COLUMNS`] the same values exactly (floats bit for bit,
+/// the same text, nulls in the same rows).
+pub fn same_results(old: &DataFrame, new: &DataFrame) -> bool {
+    old.height() == new.height()
+        && old.width() == new.width()
+        && old.columns().iter().zip(new.columns()).all(|(a, b)| {
+            a.name() == b.name()
+                && a.dtype() == b.dtype()
+                && (TIMING_COLUMNS.contains(&a.name().as_str()) || same_values(a, b))
+        })
+}
+
+/// Equal values, floats compared by their bits (so NaN equals NaN and −0 differs from 0).
+fn same_values(a: &Column, b: &Column) -> bool {
+    if a.dtype() == &DataType::Float64 {
+        return match (a.f64(), b.f64()) {
+            (Ok(x), Ok(y)) => x
+                .iter()
+                .map(|v| v.map(f64::to_bits))
+                .eq(y.iter().map(|v| v.map(f64::to_bits))),
+            _ => false,
+        };
+    }
+    match (a.cast(&DataType::String), b.cast(&DataType::String)) {
+        (Ok(x), Ok(y)) => match (x.str(), y.str()) {
+            (Ok(x), Ok(y)) => x.iter().eq(y.iter()),
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+/// `new` with the [`TIMING_COLUMNS`] of `old` (tables of the same shape, see [`same_results`]).
+pub fn with_timings_of(new: &DataFrame, old: &DataFrame) -> Result<DataFrame> {
+    let mut df = new.clone();
+    for name in TIMING_COLUMNS {
+        df.with_column(old.column(name)?.clone())
+            .with_context(|| format!("taking the old `{name}`"))?;
+    }
+    Ok(df)
 }
 
 /// The table without its timing columns (what must not change between runs).

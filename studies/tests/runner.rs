@@ -189,7 +189,8 @@ fn diverged_case_is_a_row_not_an_abort() {
         },
     )
     .unwrap();
-    let md = std::fs::read_to_string(report).unwrap();
+    assert!(!report.unchanged);
+    let md = std::fs::read_to_string(report.summary).unwrap();
     assert!(md.contains(&statuses[1]), "{md}");
     for f in ["results.parquet", "results.csv", "pressure_time.svg"] {
         assert!(out.join("report").join(f).is_file(), "{f}");

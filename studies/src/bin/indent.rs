@@ -526,7 +526,7 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
     }
     let run = studies::runner::run_study(&def, &cases, &out, &options)
         .with_context(|| format!("running study `{}`", def.name))?;
-    let summary = studies::report::write(
+    let written = studies::report::write(
         &def,
         &run,
         &studies::report::ReportOptions {
@@ -552,7 +552,10 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         }
         println!("case data: {}", out.join("cases").display());
     }
-    println!("report: {}", summary.display());
+    if written.unchanged && !a.quiet {
+        println!("report unchanged: no result moved");
+    }
+    println!("report: {}", written.summary.display());
     if failed > 0 {
         let note = if def.failures_expected {
             " (expected by this study)"
