@@ -374,3 +374,161 @@ fn frames_mean_the_same_on_study_and_run() {
         ["frame_00.0010", "frame_00.0020"]
     );
 }
+
+/// Every numeric option out of its range is exit 2 with one line naming the option and the
+/// limit, before anything runs: counts of 0 or below, an index past `usize`, an index whose chunk
+/// overflows, guard limits of 0, negative or non-finite times and densities.
+#[test]
+fn out_of_range_numbers_are_one_line_exit_2() {
+    let dir = tempdir("ranges");
+    let study = scene_file(&dir, "mine.toml", USER_STUDY);
+    let out = dir.join("out");
+    let (code, _, err) = indent(&["study", &study, "--out", out.to_str().unwrap(), "--plan"]);
+    assert_eq!(code, 0, "{err}");
+    let manifest = out.join("manifest.toml");
+    let m = manifest.to_str().unwrap();
+    let case = |extra: &[&'static str]| -> Vec<String> {
+        let mut v: Vec<String> = ["case", "run", "--manifest", m]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let study_with = |extra: &[&'static str]| -> Vec<String> {
+        let mut v: Vec<String> = ["study", study.as_str(), "--out", out.to_str().unwrap()]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let run = |extra: &[&'static str]| -> Vec<String> {
+        let mut v = vec!["run".to_string()];
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    // (arguments, the option the message names, the limit it states)
+    let cases: Vec<(Vec<String>, &str, &str)> = vec![
+        (
+            case(&["--index", "18446744073709551615", "--chunk", "2"]),
+            "--chunk 2",
+            "past any manifest (the manifest has 2 cases)",
+        ),
+        (
+            case(&["--index", "18446744073709551616"]),
+            "--index",
+            "from 0 to 18446744073709551615",
+        ),
+        (case(&["--index", "-1"]), "--index", "from 0 to"),
+        (
+            case(&["--index", "0", "--chunk", "0"]),
+            "--chunk",
+            "at least 1",
+        ),
+        (
+            case(&["--index", "0", "--jobs", "0"]),
+            "--jobs",
+            "at least 1",
+        ),
+        (
+            case(&["--index", "0", "--threads", "0"]),
+            "--threads",
+            "at least 1",
+        ),
+        (
+            case(&["--index", "0", "--max-elements", "0"]),
+            "--max-elements",
+            "at least 1",
+        ),
+        (study_with(&["--jobs", "0"]), "--jobs", "at least 1"),
+        (study_with(&["--jobs", "-1"]), "--jobs", "from 1 to"),
+        (
+            study_with(&["--jobs", "99999999999999999999999"]),
+            "--jobs",
+            "from 1 to 18446744073709551615",
+        ),
+        (study_with(&["--threads", "0"]), "--threads", "at least 1"),
+        (
+            study_with(&["--max-elements", "0"]),
+            "--max-elements",
+            "at least 1",
+        ),
+        (
+            study_with(&["--max-cases", "0"]),
+            "--max-cases",
+            "at least 1",
+        ),
+        (
+            study_with(&["--frames", "0.001,nan"]),
+            "--frames",
+            "finite and not negative",
+        ),
+        (
+            study_with(&["--frames", "-1"]),
+            "--frames",
+            "finite and not negative",
+        ),
+        (
+            study_with(&["--slurm", "--chunk", "0"]),
+            "--chunk",
+            "at least 1",
+        ),
+        (
+            study_with(&["--slurm", "--cpus-per-task", "0"]),
+            "--cpus-per-task",
+            "at least 1",
+        ),
+        (
+            study_with(&["--slurm", "--array-limit", "0"]),
+            "--array-limit",
+            "at least 1",
+        ),
+        (
+            run(&["--end-time", "-1"]),
+            "--end-time",
+            "finite and above 0",
+        ),
+        (
+            run(&["--end-time", "nan"]),
+            "--end-time",
+            "finite and above 0",
+        ),
+        (
+            run(&["--end-time", "0"]),
+            "--end-time",
+            "finite and above 0",
+        ),
+        (run(&["--density", "0"]), "--density", "at least 1"),
+        (run(&["--density", "NaN"]), "--density", "at least 1"),
+        (run(&["--density", "-3"]), "--density", "at least 1"),
+        (
+            run(&["--max-elements", "0"]),
+            "--max-elements",
+            "at least 1",
+        ),
+        (run(&["--threads", "0"]), "--threads", "at least 1"),
+        (
+            run(&["--frames", "inf"]),
+            "--frames",
+            "finite and not negative",
+        ),
+        (
+            run(&["--frames=-0.5"]),
+            "--frames",
+            "finite and not negative",
+        ),
+    ];
+    for (args, option, limit) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = indent(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(option) && err.contains(limit),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    assert!(!out.join("cases").exists(), "a refused command ran a case");
+}

@@ -1,6 +1,7 @@
 //! `indent`: command-line entry point of the study harness.
 
 use anyhow::Context;
+use clap::error::ErrorKind;
 use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -72,18 +73,25 @@ struct StudyArgs {
     #[arg(long)]
     report: Option<PathBuf>,
     /// Cases run at once (default: the number of cores, or of cases to compute if fewer).
-    #[arg(long, short)]
+    #[arg(long, short, value_parser = at_least_one, allow_negative_numbers = true)]
     jobs: Option<usize>,
     /// Threads of each case (default: the cores left over, cores / jobs; results are the same
     /// on any number).
-    #[arg(long, short)]
+    #[arg(long, short, value_parser = at_least_one, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Recompute cached cases too.
     #[arg(long)]
     force: bool,
     /// Take frames (SVG, VTU) in every case: at the times given (s, comma separated), else at
     /// the scene's run.frames, or at half and the full end time.
-    #[arg(long, value_delimiter = ',', num_args = 0.., value_name = "TIMES")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        num_args = 0..,
+        value_name = "TIMES",
+        value_parser = frame_time,
+        allow_negative_numbers = true
+    )]
     frames: Option<Vec<f64>>,
     /// Change the base scene of every case, e.g. --set mesh.density=4 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -121,13 +129,13 @@ struct SbatchArgs {
     #[arg(long, requires = "slurm")]
     time: Option<String>,
     /// CPUs per task: cases of a chunk that run at once.
-    #[arg(long, requires = "slurm", default_value_t = 1)]
+    #[arg(long, requires = "slurm", default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     cpus_per_task: usize,
     /// At most this many array tasks at once.
-    #[arg(long, requires = "slurm")]
+    #[arg(long, requires = "slurm", value_parser = at_least_one, allow_negative_numbers = true)]
     array_limit: Option<usize>,
     /// Cases per array task.
-    #[arg(long, requires = "slurm", default_value_t = 1)]
+    #[arg(long, requires = "slurm", default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     chunk: usize,
     /// Wait for the array to finish (sbatch --wait), then collect and write the report.
     #[arg(long, requires = "slurm")]
@@ -164,16 +172,16 @@ struct CaseRunArgs {
     #[arg(long)]
     manifest: PathBuf,
     /// Task index (default: $SLURM_ARRAY_TASK_ID): runs cases INDEX×CHUNK to INDEX×CHUNK+CHUNK−1.
-    #[arg(long)]
+    #[arg(long, value_parser = index, allow_negative_numbers = true)]
     index: Option<usize>,
     /// Cases per task.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     chunk: usize,
     /// Cases of the chunk run at once.
-    #[arg(long, short, default_value_t = 1)]
+    #[arg(long, short, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     jobs: usize,
     /// Threads of each case.
-    #[arg(long, short, default_value_t = 1)]
+    #[arg(long, short, default_value_t = 1, value_parser = at_least_one, allow_negative_numbers = true)]
     threads: usize,
     /// Recompute cached cases too.
     #[arg(long)]
@@ -182,7 +190,13 @@ struct CaseRunArgs {
     #[arg(long)]
     quiet: bool,
     /// Refuse a case whose mesh is estimated to have more elements than this.
-    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS,
+        value_parser = limit,
+        allow_negative_numbers = true
+    )]
     max_elements: u64,
 }
 
@@ -190,10 +204,22 @@ struct CaseRunArgs {
 #[derive(Args, Clone, Copy)]
 struct LimitArgs {
     /// Refuse a case whose mesh is estimated to have more elements than this.
-    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS,
+        value_parser = limit,
+        allow_negative_numbers = true
+    )]
     max_elements: u64,
     /// Refuse a study with more cases than this.
-    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_CASES)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_CASES,
+        value_parser = limit,
+        allow_negative_numbers = true
+    )]
     max_cases: u64,
 }
 
@@ -222,23 +248,36 @@ struct RunArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Override the end time, s.
-    #[arg(long)]
+    #[arg(long, value_parser = end_time, allow_negative_numbers = true)]
     end_time: Option<f64>,
     /// Override the mesh density (elements across the indenter half-width).
-    #[arg(long)]
+    #[arg(long, value_parser = density, allow_negative_numbers = true)]
     density: Option<f64>,
     /// Take frames (SVG, VTU): at the times given (s, comma separated), else at the scene's
     /// run.frames, or at half and the full end time.
-    #[arg(long, value_delimiter = ',', num_args = 0.., value_name = "TIMES")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        num_args = 0..,
+        value_name = "TIMES",
+        value_parser = frame_time,
+        allow_negative_numbers = true
+    )]
     frames: Option<Vec<f64>>,
     /// No progress output.
     #[arg(long)]
     quiet: bool,
     /// Refuse a scene whose mesh is estimated to have more elements than this.
-    #[arg(long, value_name = "N", default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_ELEMENTS,
+        value_parser = limit,
+        allow_negative_numbers = true
+    )]
     max_elements: u64,
     /// Threads of the case (default: one per core; results are the same on any number).
-    #[arg(long, short)]
+    #[arg(long, short, value_parser = at_least_one, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Change the scene, e.g. --set mesh.density=4 (repeatable; after the file or preset, before
     /// --end-time, --density and --frames).
@@ -259,9 +298,6 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         threads,
         set,
     } = a;
-    if threads == Some(0) {
-        return Ok(bad_input("--threads must be at least 1"));
-    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or_else(studies::runner::cores))
         .build()
@@ -422,12 +458,6 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         .report
         .clone()
         .unwrap_or_else(|| studies::report::default_dir(as_defined, &def.name, &out));
-    if a.jobs == Some(0) {
-        return Ok(bad_input("--jobs must be at least 1"));
-    }
-    if a.threads == Some(0) {
-        return Ok(bad_input("--threads must be at least 1"));
-    }
     let cores = studies::runner::cores();
     let jobs = a
         .jobs
@@ -446,15 +476,6 @@ fn run_study(a: StudyArgs) -> anyhow::Result<ExitCode> {
         frame_times: a.frames.clone().unwrap_or_default(),
         ..studies::runner::RunOptions::for_study(&def, jobs, a.frames.is_some())
     };
-    if let Some(t) = options
-        .frame_times
-        .iter()
-        .find(|t| !(t.is_finite() && **t >= 0.0))
-    {
-        return Ok(bad_input(&format!(
-            "--frames {t}: expected frame times in s, finite and not negative"
-        )));
-    }
     let mut command = format!("cargo study {}", a.study);
     for s in &a.set {
         command.push_str(&format!(" --set {s}"));
@@ -653,7 +674,7 @@ fn submit(
         time: a.time.clone(),
         cpus_per_task: a.cpus_per_task,
         array_limit: a.array_limit,
-        chunk: a.chunk.max(1),
+        chunk: a.chunk,
     };
     let script = dir.join(format!("{name}.sbatch"));
     studies::case_dir::write_atomic(&script, studies::slurm::script(&job, &options).as_bytes())?;
@@ -714,7 +735,7 @@ fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
             }
         },
     };
-    let chunk = a.chunk.max(1);
+    let chunk = a.chunk;
     let Some(first) = index.checked_mul(chunk) else {
         return Ok(bad_input(&format!(
             "{}: task {index} with --chunk {chunk} is past any manifest (the manifest has {} cases)",
@@ -751,8 +772,8 @@ fn case_run(a: CaseRunArgs) -> anyhow::Result<ExitCode> {
         .parent()
         .map_or_else(|| PathBuf::from("."), std::path::Path::to_path_buf);
     let options = studies::runner::RunOptions {
-        jobs: a.jobs.max(1),
-        threads: a.threads.max(1),
+        jobs: a.jobs,
+        threads: a.threads,
         force: a.force,
         frames: manifest.frames,
         frame_times: manifest.frame_times.clone(),
@@ -804,6 +825,59 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
     lines
 }
 
+/// A count of at least 1 (`--jobs`, `--threads`, `--chunk`, `--cpus-per-task`,
+/// `--array-limit`).
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("expected a whole number from 1 to {}", usize::MAX)),
+    }
+}
+
+/// An array task index (`--index`), from 0.
+fn index(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("expected a whole number from 0 to {}", usize::MAX))
+}
+
+/// A limit of the guards (`--max-elements`, `--max-cases`): at least 1, since 0 refuses
+/// everything.
+fn limit(text: &str) -> Result<u64, String> {
+    match text.trim().parse::<u64>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("expected a whole number from 1 to {}", u64::MAX)),
+    }
+}
+
+/// A number, finite.
+fn finite(text: &str) -> Option<f64> {
+    text.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// `--end-time`: a time in s, finite and above 0.
+fn end_time(text: &str) -> Result<f64, String> {
+    finite(text)
+        .filter(|t| *t > 0.0)
+        .ok_or_else(|| "expected a time in s, finite and above 0".into())
+}
+
+/// `--density`: elements across the indenter's half-width, finite and at least 1.
+fn density(text: &str) -> Result<f64, String> {
+    finite(text)
+        .filter(|d| *d >= 1.0)
+        .ok_or_else(|| "expected a density, finite and at least 1".into())
+}
+
+/// A time of `--frames`: in s, finite and not negative.
+fn frame_time(text: &str) -> Result<f64, String> {
+    finite(text)
+        .filter(|t| *t >= 0.0)
+        .ok_or_else(|| "expected frame times in s, finite and not negative".into())
+}
+
 fn bad_input(message: &str) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(2)
@@ -820,7 +894,23 @@ fn main() -> ExitCode {
 }
 
 fn run() -> anyhow::Result<ExitCode> {
-    match Cli::parse().command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // A value out of range is one line naming the option and the limit (clap's first
+        // line: `error: invalid value '0' for '--jobs <JOBS>': must be at least 1`), exit 2.
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::ValueValidation | ErrorKind::InvalidValue
+            ) =>
+        {
+            let text = e.to_string();
+            eprintln!("{}", text.lines().next().unwrap_or("error: invalid value"));
+            return Ok(ExitCode::from(2));
+        }
+        Err(e) => e.exit(),
+    };
+    match cli.command {
         Command::List(ListArgs {}) => {
             println!("built-in studies (indent study NAME, or cargo study NAME):");
             for b in studies::builtin::BUILTIN {
