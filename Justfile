@@ -20,7 +20,7 @@ cluster-test:
 bench:
     cargo bench -p indent-solver --bench element_steps
 
-# Review snapshot changes
+# Review snapshot changes (needs cargo-insta: `cargo install cargo-insta --locked`)
 snap:
     cargo insta review
 
