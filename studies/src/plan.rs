@@ -26,10 +26,12 @@ pub const MANIFEST: &str = "manifest.toml";
 /// so this is a cautious middle.
 pub const ASSUMED_RATE: f64 = 2.5e6;
 
-/// The same for the conforming continuum (one core, release build, both cores busy with cases):
-/// `size-effect` measures 4.9e6, 5.4e6 and 4.8e6 for B = 1.0, 0.6 and 0.2 m, `mesh-peak`'s
-/// density-20 case 5.0e6 (the calibrated model: plasticity, averaged checks, contact).
-pub const ASSUMED_RATE_CONFORMING: f64 = 4.8e6;
+/// The same for the conforming continuum (one core, both cores busy with cases, nothing else
+/// running; measured 2026-12-23 by `just reports` from a cold cache): `size-effect` measures
+/// 9.7e6, 9.8e6 and 9.2e6 for B = 1.0, 0.6 and 0.2 m (the calibrated model: plasticity,
+/// averaged checks, contact). The reports before measured about half of it because two studies
+/// shared the two cores.
+pub const ASSUMED_RATE_CONFORMING: f64 = 9.0e6;
 
 /// The rate [`estimate`] assumes for `scene`'s continuum.
 pub fn assumed_rate(scene: &Scene) -> f64 {
