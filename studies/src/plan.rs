@@ -62,9 +62,11 @@ pub struct Estimate {
 /// shorter again: a fan vertex moved by up to `jitter` of the half cell comes that much closer to
 /// a side.
 ///
-/// The conforming continuum has no penalty: its step is the triangles' own, `dt ≈ 0.25 (1 −
-/// jitter) h sf √ms / c` (the committed `size-effect` and `mesh-peak` steps give factors 0.20 to
-/// 0.22 in place of 0.25 × 0.8 = 0.20 at jitter 0.2).
+/// The conforming continuum has no penalty: its step is the triangles' with the contact springs
+/// of its free faces, which at the paper's `K_n` set it, `dt ≈ 0.265 (1 − jitter) h sf √ms / c`
+/// (fitted 2026-12-23 to the solver's steps on the paper's scene, B = 1 m, mixed cells, jitter
+/// 0.2: 0.25 gave 0.968, 0.950 and 0.894 of them at densities 5, 10 and 20, 0.265 gives 1.026,
+/// 1.007 and 0.947).
 pub fn time_step(scene: &Scene) -> f64 {
     if let Some(dt) = scene.numerics.time_step {
         return dt;
@@ -72,7 +74,7 @@ pub fn time_step(scene: &Scene) -> f64 {
     let c = (scene.material.young / scene.material.density).sqrt();
     if scene.mesh.continuum == solver::Continuum::Conforming {
         let h = scene.quadtree().smallest_size();
-        return 0.25
+        return 0.265
             * (1.0 - scene.mesh.jitter.clamp(0.0, 0.9))
             * h
             * scene.numerics.safety_factor
