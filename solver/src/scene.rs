@@ -294,6 +294,47 @@ impl Scene {
         self
     }
 
+    /// The stable step the solver will choose, estimated from the scene alone (nothing is
+    /// meshed; `indent study --plan` uses it; a run's step is [`crate::System::time_step`]).
+    ///
+    /// Bonded: the P-wave time across the smallest element (the fine size, or finer with corner
+    /// levels) stiffened by the bond penalty, `dt ≈ 0.5 h sf √ms / (c √(1 + p_b/E))` with
+    /// `c = √(E/ρ)`; the factor 0.5 fits every committed report's `dt_s` within a few per cent.
+    /// Triangulated cells (`crossed`, `mixed`) have a step 3.1 times shorter (the short bonds
+    /// between a cell's triangles; `limit-load` measures 3.05–3.08 at densities 2 to 8), and
+    /// `1 − jitter` shorter again: a fan vertex moved by up to `jitter` of the half cell comes
+    /// that much closer to a side.
+    ///
+    /// The conforming continuum has no penalty: its step is the triangles' with the contact springs
+    /// of its free faces, which at the paper's `K_n` set it, `dt ≈ 0.265 (1 − jitter) h sf √ms / c`
+    /// (fitted 2026-12-23 to the solver's steps on the paper's scene, B = 1 m, mixed cells, jitter
+    /// 0.2: 0.25 gave 0.968, 0.950 and 0.894 of them at densities 5, 10 and 20, 0.265 gives 1.026,
+    /// 1.007 and 0.947).
+    pub fn estimated_time_step(&self) -> Real {
+        if let Some(dt) = self.numerics.time_step {
+            return dt;
+        }
+        let c = (self.material.young / self.material.density).sqrt();
+        if self.mesh.continuum == crate::Continuum::Conforming {
+            let h = self.quadtree().smallest_size();
+            return 0.265
+                * (1.0 - self.mesh.jitter.clamp(0.0, 0.9))
+                * h
+                * self.numerics.safety_factor
+                * self.numerics.mass_scaling.sqrt()
+                / c;
+        }
+        let cells = match self.mesh.cells {
+            crate::Cells::Squares => 1.0,
+            crate::Cells::Crossed | crate::Cells::Mixed => {
+                (1.0 - self.mesh.jitter.clamp(0.0, 0.9)) / 3.07
+            }
+        };
+        let h = cells * self.quadtree().smallest_size();
+        0.5 * h * self.numerics.safety_factor * self.numerics.mass_scaling.sqrt()
+            / (c * (1.0 + self.bond.penalty_factor).sqrt())
+    }
+
     /// The quadtree spec of this scene's mesh.
     pub fn quadtree(&self) -> QuadtreeSpec {
         QuadtreeSpec {

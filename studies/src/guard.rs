@@ -2,23 +2,14 @@
 //! would have too many elements, and a study with too many cases.
 //!
 //! The element estimate ([`estimate_elements`]) counts the quadtree's leaves from the mesh
-//! parameters without building the mesh: the same refinement rule as
-//! `solver::mesh::quadtree_layer` (a cell splits while larger than `1 + grading·d` lattice units
-//! at its closest point to the fine zone, and clipped slivers split), with two shortcuts that
-//! keep it cheap: a cell inside the fine zone is counted as its area in fine cells at once, and
-//! the count stops as soon as it passes a bound. It leaves out the 2:1 balancing, so it never
+//! parameters without building the mesh, by the solver's own refinement rule
+//! (`solver::mesh::QuadtreeSpec::count_leaves_unbalanced`, the rule `quadtree_layer` builds
+//! with): a cell inside the fine zone is counted as its area in fine cells at once, and the count
+//! stops as soon as it passes a bound. It leaves out the 2:1 balancing, so it never
 //! overestimates: on the paper's 60 m layer balancing adds at most a few per cent, on a small
 //! layer with clipped slivers at its far sides up to half again (`estimate_matches_the_mesh`
 //! measures both). That is accurate enough for a guard whose limit is a factor 15 above the
 //! finest built-in study, and for cost estimates.
-//!
-//! The rule is written here a second time because the solver keeps it private (`Tree::too_coarse`
-//! and `Tree::sliver` in `solver/src/mesh/quadtree.rs`) and offers only `quadtree_layer`, which
-//! builds the mesh this guard must not build. One home would need a solver function that counts
-//! without building, e.g. `QuadtreeSpec::count_leaves_unbalanced(&self, bound: u64) -> Result<u64,
-//! u64>` (the leaves before 2:1 balancing, stopping past `bound`), or the predicate itself,
-//! `QuadtreeSpec::splits(&self, x: i64, v: i64, size: i64) -> bool` with the lattice extent
-//! `QuadtreeSpec::lattice_domain`.
 
 use crate::study::{CaseSpec, StudyDef, format_number};
 use solver::Scene;
@@ -109,107 +100,15 @@ pub fn estimate_elements_bounded(scene: &Scene, bound: u64) -> Result<u64, u64> 
     }
 }
 
-/// Quadtree cells of the scene's mesh, counted up to `bound`.
+/// Quadtree cells of the scene's mesh, counted up to `bound` by the solver's own rule.
 fn count_cells(scene: &Scene, bound: u64) -> Result<u64, u64> {
-    let spec = scene.quadtree();
-    let unit = spec.smallest_size();
-    let unit_fine = 1_i64 << spec.corner_levels.min(4);
-    // Lattice extent in the smallest cells; beyond i64 the count is far past any bound.
-    let units = |len: f64| (len / unit).round().max(1.0);
-    let (wf, hf_units) = (units(spec.half_width), units(spec.thickness));
-    if !(wf * hf_units).is_finite() || wf > 1e15 || hf_units > 1e15 {
-        return Err(bound);
-    }
-    let (w, h) = (wf as i64, hf_units as i64);
-    let levels = (w.min(h) / 4).max(1).ilog2();
-    let root = 1_i64 << levels;
-    let mut c = Counter {
-        w,
-        h,
-        fine: spec.fine_zone * spec.density * unit_fine as f64,
-        grading: spec.grading,
-        count: 0,
-        bound,
-        unit_fine,
-        corner: spec.density * unit_fine as f64,
-    };
-    let mut v = 0;
-    while v < h {
-        let mut x = 0;
-        while x < w {
-            c.refine(x, v, root)?;
-            x += root;
-        }
-        v += root;
-    }
-    Ok(c.count)
+    scene.quadtree().count_leaves_unbalanced(bound)
 }
 
 /// [`estimate_elements_bounded`] without a bound (it may take long for a huge mesh: prefer the
 /// bounded form for input checks).
 pub fn estimate_elements(scene: &Scene) -> u64 {
     estimate_elements_bounded(scene, u64::MAX).unwrap_or(u64::MAX)
-}
-
-struct Counter {
-    w: i64,
-    h: i64,
-    fine: f64,
-    grading: f64,
-    count: u64,
-    bound: u64,
-    /// The fine size in lattice units, `2^k` (k the corner levels).
-    unit_fine: i64,
-    /// The indenter's edge `x = b`, lattice units.
-    corner: f64,
-}
-
-impl Counter {
-    fn add(&mut self, n: u64) -> Result<(), u64> {
-        self.count = self.count.saturating_add(n);
-        if self.count > self.bound {
-            Err(self.bound)
-        } else {
-            Ok(())
-        }
-    }
-
-    fn refine(&mut self, x: i64, v: i64, s: i64) -> Result<(), u64> {
-        let f = self.unit_fine;
-        // The target size at the cell's closest point to the indenter's edge (corner levels).
-        let corner_target = || {
-            let dx = (x as f64 - self.corner)
-                .max(self.corner - (x + s) as f64)
-                .max(0.0);
-            1.0 + self.grading * dx.hypot(v as f64)
-        };
-        // Wholly inside the fine zone and clear of the edge's finer cells: every cell splits
-        // down to the fine size.
-        if s > f
-            && ((x + s) as f64) <= self.fine
-            && ((v + s) as f64) <= self.fine
-            && (f == 1 || corner_target() >= f as f64)
-        {
-            let n = ((self.w - x).min(s) / f) * ((self.h - v).min(s) / f);
-            return self.add(n as u64);
-        }
-        let sliver = 2 * (self.w - x).min(s) <= s || 2 * (self.h - v).min(s) <= s;
-        let dx = (x as f64 - self.fine).max(0.0);
-        let dv = (v as f64 - self.fine).max(0.0);
-        let coarse = s as f64 > f as f64 + self.grading * dx.hypot(dv)
-            || (f > 1 && s as f64 > corner_target());
-        if s > 1 && (sliver || coarse) {
-            let t = s / 2;
-            for (cx, cv) in [(x, v), (x + t, v), (x, v + t), (x + t, v + t)] {
-                if cx < self.w && cv < self.h {
-                    self.refine(cx, cv, t)?;
-                }
-            }
-            Ok(())
-        } else {
-            self.add(1)
-        }
-    }
 }
 
 /// Refuses a scene whose estimated mesh exceeds `limits.max_elements`; `origin` names it. The

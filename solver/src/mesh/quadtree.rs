@@ -127,31 +127,116 @@ impl QuadtreeSpec {
         let units = |len: Real| ((len / u).round() as i64).max(1);
         (units(self.half_width), units(self.thickness))
     }
+
+    /// The leaves [`quadtree_layer`] makes before its 2:1 balancing, counted without building
+    /// anything, by the same rule; a cell inside the fine zone counts as its area in fine cells
+    /// at once. Stops with `Err(bound)` as soon as the count passes `bound` (also for a lattice
+    /// too large to count, beyond 1e15 cells a side). Balancing only adds leaves, so this never
+    /// overestimates the mesh.
+    pub fn count_leaves_unbalanced(&self, bound: u64) -> Result<u64, u64> {
+        let u = self.smallest_size();
+        let units = |len: Real| (len / u).round().max(1.0);
+        let (wf, hf) = (units(self.half_width), units(self.thickness));
+        if !(wf * hf).is_finite() || wf > 1e15 || hf > 1e15 {
+            return Err(bound);
+        }
+        let (w, h) = (wf as i64, hf as i64);
+        let root = 1_i64 << (w.min(h) / 4).max(1).ilog2();
+        let mut counter = Counter {
+            rule: Rule::of(self, (w, h)),
+            count: 0,
+            bound,
+        };
+        for v in (0..h).step_by(root as usize) {
+            for x in (0..w).step_by(root as usize) {
+                counter.refine((x, v, root))?;
+            }
+        }
+        Ok(counter.count)
+    }
+}
+
+/// [`QuadtreeSpec::count_leaves_unbalanced`]'s walk.
+struct Counter {
+    rule: Rule,
+    count: u64,
+    bound: u64,
+}
+
+impl Counter {
+    fn add(&mut self, n: u64) -> Result<(), u64> {
+        self.count = self.count.saturating_add(n);
+        if self.count > self.bound {
+            Err(self.bound)
+        } else {
+            Ok(())
+        }
+    }
+
+    fn refine(&mut self, c: Cell) -> Result<(), u64> {
+        let (x, v, s) = c;
+        let (w, h, f) = (self.rule.w, self.rule.h, self.rule.unit_fine);
+        if self.rule.all_fine(c) {
+            let n = ((w - x).min(s) / f) * ((h - v).min(s) / f);
+            return self.add(n as u64);
+        }
+        if s > 1 && (self.rule.sliver(c) || self.rule.too_coarse(c)) {
+            let t = s / 2;
+            for (cx, cv) in [(x, v), (x + t, v), (x, v + t), (x + t, v + t)] {
+                if cx < w && cv < h {
+                    self.refine((cx, cv, t))?;
+                }
+            }
+            Ok(())
+        } else {
+            self.add(1)
+        }
+    }
 }
 
 /// A square lattice cell: `[x, x + s] × [v, v + s]` with `v` the depth below the top surface, in
 /// units of `h_f`. Cells of size `s` are aligned to multiples of `s`.
 type Cell = (i64, i64, i64);
 
-/// The refinement state: lattice domain, fine zone and grading, all in lattice units
-/// (`h_f / 2^k`).
-struct Tree {
+/// The refinement rule: lattice domain, fine zone and grading, all in lattice units
+/// (`h_f / 2^k`). [`quadtree_layer`] builds with it and [`QuadtreeSpec::count_leaves_unbalanced`]
+/// counts with it, so the two cannot drift apart.
+struct Rule {
     w: i64,
     h: i64,
     fine: Real,
     grading: Real,
-    root: i64,
-    leaves: HashSet<Cell>,
     /// The fine size `2^k`.
     unit_fine: i64,
     /// The indenter's edge `x = b`.
     corner: Real,
 }
 
-impl Tree {
+impl Rule {
+    fn of(spec: &QuadtreeSpec, (w, h): (i64, i64)) -> Self {
+        Self {
+            w,
+            h,
+            fine: spec.fine_zone * spec.density * spec.fine_units() as Real,
+            grading: spec.grading,
+            unit_fine: spec.fine_units(),
+            corner: spec.density * spec.fine_units() as Real,
+        }
+    }
+
+    /// The target size with corner levels at the cell's closest point to the indenter's edge,
+    /// `1 + grading·d`.
+    fn corner_target(&self, (x, v, s): Cell) -> Real {
+        let dx = (x as Real - self.corner)
+            .max(self.corner - (x + s) as Real)
+            .max(0.0);
+        1.0 + self.grading * dx.hypot(v as Real)
+    }
+
     /// The cell is larger than the target size at its closest point to the fine zone box
     /// (`2^k + grading·d`), or, with corner levels, to the indenter's edge (`1 + grading·d`).
-    fn too_coarse(&self, (x, v, s): Cell) -> bool {
+    fn too_coarse(&self, c: Cell) -> bool {
+        let (x, v, s) = c;
         let dx = (x as Real - self.fine).max(0.0);
         let dv = (v as Real - self.fine).max(0.0);
         if s as Real > self.unit_fine as Real + self.grading * dx.hypot(dv) {
@@ -160,10 +245,7 @@ impl Tree {
         if self.unit_fine == 1 {
             return false;
         }
-        let dx = (x as Real - self.corner)
-            .max(self.corner - (x + s) as Real)
-            .max(0.0);
-        s as Real > 1.0 + self.grading * dx.hypot(v as Real)
+        s as Real > self.corner_target(c)
     }
 
     /// The cell crosses the boundary and keeps at most half its size inside in some direction: it
@@ -172,13 +254,33 @@ impl Tree {
         2 * (self.w - x).min(s) <= s || 2 * (self.h - v).min(s) <= s
     }
 
+    /// Every cell of `c` splits down to the fine size: it lies wholly inside the fine zone and
+    /// clear of the indenter edge's finer cells.
+    fn all_fine(&self, c: Cell) -> bool {
+        let (x, v, s) = c;
+        let f = self.unit_fine;
+        s > f
+            && ((x + s) as Real) <= self.fine
+            && ((v + s) as Real) <= self.fine
+            && (f == 1 || self.corner_target(c) >= f as Real)
+    }
+}
+
+/// The refinement state: the rule, the root size and the leaves.
+struct Tree {
+    rule: Rule,
+    root: i64,
+    leaves: HashSet<Cell>,
+}
+
+impl Tree {
     /// Splits `c` into its children inside the domain, splitting slivers further (and, during the
     /// initial build, cells that are too coarse); the new leaves are appended to `out`.
     fn subdivide(&mut self, c: Cell, grade: bool, out: &mut Vec<Cell>) {
         let (x, v, s) = c;
         let t = s / 2;
         for (cx, cv) in [(x, v), (x + t, v), (x, v + t), (x + t, v + t)] {
-            if cx < self.w && cv < self.h {
+            if cx < self.rule.w && cv < self.rule.h {
                 self.refine(cx, cv, t, grade, out);
             }
         }
@@ -186,7 +288,7 @@ impl Tree {
 
     fn refine(&mut self, x: i64, v: i64, s: i64, grade: bool, out: &mut Vec<Cell>) {
         let c = (x, v, s);
-        if s > 1 && (self.sliver(c) || (grade && self.too_coarse(c))) {
+        if s > 1 && (self.rule.sliver(c) || (grade && self.rule.too_coarse(c))) {
             self.subdivide(c, grade, out);
         } else {
             self.leaves.insert(c);
@@ -196,7 +298,7 @@ impl Tree {
 
     /// The leaf containing the unit lattice square at `(x, v)`, if it is in the domain.
     fn leaf_at(&self, x: i64, v: i64) -> Option<Cell> {
-        if x < 0 || v < 0 || x >= self.w || v >= self.h {
+        if x < 0 || v < 0 || x >= self.rule.w || v >= self.rule.h {
             return None;
         }
         let mut s = 1;
@@ -253,14 +355,9 @@ pub fn quadtree_layer(spec: &QuadtreeSpec) -> Mesh {
     let levels = (w.min(h) / 4).max(1).ilog2();
     let root = 1_i64 << levels;
     let mut tree = Tree {
-        w,
-        h,
-        fine: spec.fine_zone * spec.density * spec.fine_units() as Real,
-        grading: spec.grading,
+        rule: Rule::of(spec, (w, h)),
         root,
         leaves: HashSet::new(),
-        unit_fine: spec.fine_units(),
-        corner: spec.density * spec.fine_units() as Real,
     };
     let mut leaves = Vec::new();
     for v in (0..h).step_by(root as usize) {
