@@ -23,6 +23,17 @@ use solver::Scene;
 /// element-steps to 0.3 s); a larger one is a typing error far more often than an intent.
 pub const DEFAULT_MAX_ELEMENTS: u64 = 300_000;
 
+/// Default of `--max-element-steps`: estimated element-steps of one case to its end time
+/// (the elements times the steps to the end time at [`solver::Scene::estimated_time_step`]: an
+/// upper bound, since a run may stop early).
+///
+/// 1e12 element-steps is about 31 hours of one core at the conforming continuum's 9e6
+/// element-steps/s, over 200 times the costliest case of the built-in studies (`mesh-peak` at
+/// density 20, 4.6e9 estimated); a case past it is an
+/// end time or a mesh typed wrong far more often than an intent (`--end-time 1e300` would
+/// otherwise run for ever).
+pub const DEFAULT_MAX_ELEMENT_STEPS: f64 = 1e12;
+
 /// Default of `--max-cases`: cases in one study.
 ///
 /// 5 000 cases covers a four-parameter calibration of eight values each (4 096) or a mesh study
@@ -32,12 +43,14 @@ pub const DEFAULT_MAX_ELEMENTS: u64 = 300_000;
 pub const DEFAULT_MAX_CASES: u64 = 5_000;
 
 /// The limits of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
     /// Largest estimated element count of one case (see [`estimate_elements`]).
     pub max_elements: u64,
     /// Largest number of cases of one study.
     pub max_cases: u64,
+    /// Largest estimated element-steps of one case to its end time.
+    pub max_element_steps: f64,
 }
 
 impl Default for Limits {
@@ -45,6 +58,7 @@ impl Default for Limits {
         Self {
             max_elements: DEFAULT_MAX_ELEMENTS,
             max_cases: DEFAULT_MAX_CASES,
+            max_element_steps: DEFAULT_MAX_ELEMENT_STEPS,
         }
     }
 }
@@ -69,6 +83,17 @@ pub enum GuardError {
         estimate: String,
         /// The limit.
         limit: u64,
+    },
+    /// A case that would run for too long.
+    #[error("{origin}: {estimate}, over the limit of {limit}; raise it with --max-element-steps")]
+    Steps {
+        /// The file, study case or scene it came from.
+        origin: String,
+        /// `` `run.end_time` = T s at an estimated step of dt s on N elements gives E
+        /// element-steps ``.
+        estimate: String,
+        /// The limit (compact form).
+        limit: String,
     },
     /// A study with too many cases.
     #[error(
@@ -116,7 +141,7 @@ pub fn estimate_elements(scene: &Scene) -> u64 {
 /// say how far over it is.
 pub fn check_scene(scene: &Scene, origin: &str, limits: &Limits) -> Result<u64, GuardError> {
     let estimate = match estimate_elements_bounded(scene, limits.max_elements.saturating_mul(10)) {
-        Ok(n) if n <= limits.max_elements => return Ok(n),
+        Ok(n) if n <= limits.max_elements => return check_steps(scene, origin, limits, n),
         Ok(n) => n.to_string(),
         Err(bound) => format!("more than {bound}"),
     };
@@ -131,6 +156,30 @@ pub fn check_scene(scene: &Scene, origin: &str, limits: &Limits) -> Result<u64, 
         ),
         estimate,
         limit: limits.max_elements,
+    })
+}
+
+/// Refuses a scene of `elements` elements whose estimated element-steps to its end time exceed
+/// `limits.max_element_steps`; returns `elements` otherwise.
+fn check_steps(
+    scene: &Scene,
+    origin: &str,
+    limits: &Limits,
+    elements: u64,
+) -> Result<u64, GuardError> {
+    let dt = scene.estimated_time_step();
+    let steps = (scene.run.end_time / dt.max(1e-300)).ceil();
+    let estimate = elements as f64 * steps;
+    if estimate.is_finite() && estimate <= limits.max_element_steps {
+        return Ok(elements);
+    }
+    Err(GuardError::Steps {
+        origin: origin.to_string(),
+        estimate: format!(
+            "`run.end_time` = {} s at an estimated step of {dt:.2e} s on {elements} elements gives {estimate:.1e} element-steps",
+            format_number(scene.run.end_time)
+        ),
+        limit: format!("{:.0e}", limits.max_element_steps),
     })
 }
 

@@ -117,3 +117,63 @@ fn million_case_study_is_refused_before_expansion() {
     }
     assert!(!out.exists());
 }
+
+/// An end time that would run for ever (`--end-time 1e300`, or `run.end_time = 1e300` in a study)
+/// is refused by the element-step estimate (elements × end time / estimated step, against
+/// `--max-element-steps`, 1e12 by default): exit 2, one line naming `run.end_time`, the estimate
+/// and the flag, and nothing is written. The paper's own end time (0.5 s, 1.0e9 element-steps
+/// estimated for B = 1 m) passes, and raising the limit lets the long case through the guard
+/// (checked with `--plan`, which runs nothing).
+#[test]
+fn runaway_end_time_is_refused_before_running() {
+    let dir = tempdir("end-time");
+    let run_out = dir.join("run");
+    let (code, _, err) = indent(&[
+        "run",
+        "--preset",
+        "calibrated-b1.0",
+        "--end-time",
+        "1e300",
+        "--out",
+        run_out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.lines().count(), 1, "one line expected: {err}");
+    for want in [
+        "`run.end_time` = 1e300",
+        "element-steps",
+        "--max-element-steps",
+    ] {
+        assert!(err.contains(want), "missing {want:?}: {err}");
+    }
+    assert!(!run_out.exists());
+
+    let out = dir.join("study");
+    let (code, _, err) = indent(&[
+        "study",
+        "size-effect",
+        "--set",
+        "run.end_time=1000",
+        "--out",
+        out.to_str().unwrap(),
+        "--plan",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--max-element-steps"), "{err}");
+    let (code, _, err) = indent(&[
+        "study",
+        "size-effect",
+        "--set",
+        "run.end_time=1000",
+        "--max-element-steps",
+        "1e13",
+        "--out",
+        out.to_str().unwrap(),
+        "--plan",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = indent(&["study", "size-effect", "--max-element-steps", "0", "--plan"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--max-element-steps"), "{err}");
+}

@@ -221,6 +221,16 @@ struct LimitArgs {
         allow_negative_numbers = true
     )]
     max_cases: u64,
+    /// Refuse a case whose element-steps to its end time are estimated above this (elements ×
+    /// end time / estimated step).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_ELEMENT_STEPS,
+        value_parser = step_limit,
+        allow_negative_numbers = true
+    )]
+    max_element_steps: f64,
 }
 
 impl LimitArgs {
@@ -228,6 +238,7 @@ impl LimitArgs {
         studies::guard::Limits {
             max_elements: self.max_elements,
             max_cases: self.max_cases,
+            max_element_steps: self.max_element_steps,
         }
     }
 }
@@ -276,6 +287,16 @@ struct RunArgs {
         allow_negative_numbers = true
     )]
     max_elements: u64,
+    /// Refuse a case whose element-steps to its end time are estimated above this (elements ×
+    /// end time / estimated step).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = studies::guard::DEFAULT_MAX_ELEMENT_STEPS,
+        value_parser = step_limit,
+        allow_negative_numbers = true
+    )]
+    max_element_steps: f64,
     /// Threads of the case (default: one per core; results are the same on any number).
     #[arg(long, short, value_parser = at_least_one, allow_negative_numbers = true)]
     threads: Option<usize>,
@@ -295,6 +316,7 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
         frames,
         quiet,
         max_elements,
+        max_element_steps,
         threads,
         set,
     } = a;
@@ -347,6 +369,7 @@ fn run_case(a: RunArgs) -> anyhow::Result<ExitCode> {
     }
     let limits = studies::guard::Limits {
         max_elements,
+        max_element_steps,
         ..Default::default()
     };
     let origin = scene
@@ -850,6 +873,13 @@ fn limit(text: &str) -> Result<u64, String> {
         Ok(n) => Ok(n),
         Err(_) => Err(format!("expected a whole number from 1 to {}", u64::MAX)),
     }
+}
+
+/// `--max-element-steps`: a number of element-steps, finite and above 0.
+fn step_limit(text: &str) -> Result<f64, String> {
+    finite(text)
+        .filter(|n| *n > 0.0)
+        .ok_or_else(|| "expected a number of element-steps, finite and above 0".into())
 }
 
 /// A number, finite.
