@@ -1,5 +1,6 @@
 //! Guards against runaway input, checked before anything is meshed or run: a case whose mesh
-//! would have too many elements, and a study with too many cases.
+//! would have too many elements or that would take too many element-steps to its end time, and
+//! a study with too many cases.
 //!
 //! The element estimate ([`estimate_elements`]) counts the quadtree's leaves from the mesh
 //! parameters without building the mesh, by the solver's own refinement rule
@@ -29,9 +30,8 @@ pub const DEFAULT_MAX_ELEMENTS: u64 = 300_000;
 ///
 /// 1e12 element-steps is about 31 hours of one core at the conforming continuum's 9e6
 /// element-steps/s, over 200 times the costliest case of the built-in studies (`mesh-peak` at
-/// density 20, 4.6e9 estimated); a case past it is an
-/// end time or a mesh typed wrong far more often than an intent (`--end-time 1e300` would
-/// otherwise run for ever).
+/// density 20, 4.6e9 estimated); a case past it is an end time or a mesh typed wrong far more
+/// often than an intent (`--end-time 1e300` would otherwise run for ever).
 pub const DEFAULT_MAX_ELEMENT_STEPS: f64 = 1e12;
 
 /// Default of `--max-cases`: cases in one study.
@@ -136,9 +136,10 @@ pub fn estimate_elements(scene: &Scene) -> u64 {
     estimate_elements_bounded(scene, u64::MAX).unwrap_or(u64::MAX)
 }
 
-/// Refuses a scene whose estimated mesh exceeds `limits.max_elements`; `origin` names it. The
-/// count goes on to ten times the limit (tens of milliseconds at most) so that the message can
-/// say how far over it is.
+/// Refuses a scene whose estimated mesh exceeds `limits.max_elements`, or whose estimated
+/// element-steps exceed `limits.max_element_steps`; `origin` names it; returns the estimated
+/// elements. The count goes on to ten times the limit (tens of milliseconds at most) so that the
+/// message can say how far over it is.
 pub fn check_scene(scene: &Scene, origin: &str, limits: &Limits) -> Result<u64, GuardError> {
     let estimate = match estimate_elements_bounded(scene, limits.max_elements.saturating_mul(10)) {
         Ok(n) if n <= limits.max_elements => return check_steps(scene, origin, limits, n),
