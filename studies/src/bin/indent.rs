@@ -851,10 +851,18 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 /// A count of at least 1 (`--jobs`, `--threads`, `--chunk`, `--cpus-per-task`,
 /// `--array-limit`).
 fn at_least_one(text: &str) -> Result<usize, String> {
-    match text.trim().parse::<usize>() {
-        Ok(0) => Err("must be at least 1".into()),
+    whole_from_one(text, usize::MAX)
+}
+
+/// A whole number from 1 to `max`, the largest of its type.
+fn whole_from_one<T>(text: &str, max: T) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialEq + From<u8> + std::fmt::Display,
+{
+    match text.trim().parse::<T>() {
+        Ok(n) if n == T::from(0) => Err("must be at least 1".into()),
         Ok(n) => Ok(n),
-        Err(_) => Err(format!("expected a whole number from 1 to {}", usize::MAX)),
+        Err(_) => Err(format!("expected a whole number from 1 to {max}")),
     }
 }
 
@@ -868,11 +876,7 @@ fn index(text: &str) -> Result<usize, String> {
 /// A limit of the guards (`--max-elements`, `--max-cases`): at least 1, since 0 refuses
 /// everything.
 fn limit(text: &str) -> Result<u64, String> {
-    match text.trim().parse::<u64>() {
-        Ok(0) => Err("must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(_) => Err(format!("expected a whole number from 1 to {}", u64::MAX)),
-    }
+    whole_from_one(text, u64::MAX)
 }
 
 /// `--max-element-steps`: a number of element-steps, finite and above 0.
