@@ -97,12 +97,7 @@ impl System {
             return 0.0;
         };
         if let Some(nodes) = self.nodes.as_ref() {
-            let springs = self.contact_springs();
-            return (0..nodes.len())
-                .filter(|&n| nodes.mass[n] > 0.0)
-                .map(|n| springs[n] / nodes.mass[n])
-                .fold(0.0, Real::max)
-                .sqrt();
+            return largest_per_mass(&self.contact_springs(), &[], &nodes.mass).sqrt();
         }
         let params = &contacts.params;
         let indenter = self.indenter.as_ref().map_or(0.0, |i| i.stiffness);
@@ -133,8 +128,8 @@ impl System {
     }
 
     /// The diagonal contact springs of a conforming continuum, N/m per node (empty without
-    /// contact or nodes), whose largest `k_a / m_a` is its contact bound, rad²/s²: contact acts on free faces only (an
-    /// element edge no intact bond covers). A face of length L whose displacement is linear
+    /// contact or nodes), whose largest `k_a / m_a` is its contact bound, rad²/s²: contact acts
+    /// on free faces only (an element edge no intact bond covers). A face of length L whose displacement is linear
     /// between its nodes' stores at most `½ κ ∫|u|² ds ≤ ½ κ (L/2)(|u_a|² + |u_b|²)`, with κ the
     /// traction stiffness of [`System::contact_frequency`] (`max(K_n, K_ind/2)/h` for the
     /// potential, h the distance from the element's centroid to that face; `K_s`-based if
@@ -197,14 +192,11 @@ impl System {
         let Some(nodes) = self.nodes.as_ref() else {
             return;
         };
-        let springs = self.contact_springs();
-        let added = (0..springs.len())
-            .filter(|&n| nodes.mass[n] > 0.0)
-            .map(|n| {
-                let before = self.springs_at_estimate.get(n).copied().unwrap_or(0.0);
-                (springs[n] - before).max(0.0) / nodes.mass[n]
-            })
-            .fold(0.0, Real::max);
+        let added = largest_per_mass(
+            &self.contact_springs(),
+            &self.springs_at_estimate,
+            &nodes.mass,
+        );
         let w = (w * w + added).sqrt();
         if w > 0.0 {
             let allowed = self.integrator.safety_factor
@@ -271,28 +263,23 @@ impl System {
     /// It probes a copy of the elements through the system's own force assembly
     /// (the stiffness pass: elements, bonds and supports); the state is restored afterwards.
     pub fn estimate_max_frequency(&mut self) -> Real {
-        let n = self.elements.len();
-        if n == 0 {
+        self.frequency_with_springs(&[])
+    }
+
+    /// [`System::estimate_max_frequency`] with the diagonal springs `springs` (N/m per node,
+    /// each acting on both components) added to a conforming continuum: the power iteration on
+    /// `K + diag(springs)`, rad/s (none if empty; a bonded system takes none).
+    fn frequency_with_springs(&mut self, springs: &[Real]) -> Real {
+        if self.elements.is_empty() {
             return 0.0;
         }
         let probe = self.elements.clone();
         let saved = std::mem::replace(&mut self.elements, probe);
         let w = if self.nodes.is_some() {
-            self.power_iteration_nodes(&[])
+            self.power_iteration_nodes(springs)
         } else {
             self.power_iteration()
         };
-        self.elements = saved;
-        w
-    }
-
-    /// The highest natural frequency of a conforming continuum's elements with the diagonal
-    /// springs `springs` (N/m per node, each acting on both components) added, rad/s: the power
-    /// iteration of [`System::estimate_max_frequency`] with `K + diag(springs)`.
-    fn frequency_with_springs(&mut self, springs: &[Real]) -> Real {
-        let probe = self.elements.clone();
-        let saved = std::mem::replace(&mut self.elements, probe);
-        let w = self.power_iteration_nodes(springs);
         self.elements = saved;
         w
     }
@@ -418,6 +405,18 @@ impl System {
         }
         lambda.max(0.0).sqrt()
     }
+}
+
+/// The largest `(k_a − k⁰_a)⁺ / m_a` over the nodes with mass, rad²/s²: `springs` against
+/// `before` (a node `before` does not reach counts from 0).
+fn largest_per_mass(springs: &[Real], before: &[Real], mass: &[Real]) -> Real {
+    springs
+        .iter()
+        .zip(mass)
+        .enumerate()
+        .filter(|(_, (_, m))| **m > 0.0)
+        .map(|(n, (k, m))| (k - before.get(n).copied().unwrap_or(0.0)).max(0.0) / m)
+        .fold(0.0, Real::max)
 }
 
 /// Deterministic, sign-mixed start vector of the power iteration (excites the highest,
