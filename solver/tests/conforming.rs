@@ -399,18 +399,37 @@ mod fracture {
         (n.mass.iter().sum(), n.momentum())
     }
 
-    /// Every intact bond's gap is zero at every Gauss point (1e-12 of the element size): the
-    /// mesh is conforming wherever it is intact.
-    fn assert_conforming(sys: &System) {
+    /// The mesh is conforming wherever it is intact: every intact bond's end points are an edge
+    /// of both its elements' reference polygons (traversed in opposite directions), the two
+    /// elements share exactly two nodes, and the bond's gap is zero at every Gauss point (to
+    /// `gap_tol` m). (Under an affine motion the gap alone would not see a hanging node: every
+    /// element has the same F.)
+    fn assert_conforming(sys: &System, gap_tol: impl Fn(Real) -> Real) {
         let (el, bonds) = (sys.elements(), sys.bonds());
+        let nodes = sys.nodes().unwrap();
+        let has_edge = |e: usize, p0: Vec2, p1: Vec2| {
+            let p = el.ref_polygon(e);
+            (0..p.len()).any(|k| p[k] == p0 && p[(k + 1) % p.len()] == p1)
+        };
         for k in 0..bonds.len() {
             if bonds.state[k] != BondState::Intact {
                 continue;
             }
+            let (a, b) = (bonds.a[k] as usize, bonds.b[k] as usize);
+            let [p0, p1] = bonds.ends[k];
+            assert!(
+                has_edge(a, p0, p1) && has_edge(b, p1, p0),
+                "intact bond {k} ({a}, {b}): ends {p0} {p1} are not an edge of both"
+            );
+            assert_eq!(
+                nodes.shared(a, b).count(),
+                2,
+                "intact bond {k} ({a}, {b}): its elements do not share an edge's nodes"
+            );
             for q in 0..2 {
                 let (g, _) = bonds.gap(k, q, el);
                 let h = el.size[bonds.a[k] as usize];
-                assert!(g.norm() <= 1e-12 * h, "intact bond {k}: gap {g}");
+                assert!(g.norm() <= gap_tol(h), "intact bond {k}: gap {g}");
             }
         }
     }
@@ -458,7 +477,7 @@ mod fracture {
             (p1 - p0).norm() < 1e-12 * p0.norm(),
             "momentum {p1} vs {p0}"
         );
-        assert_conforming(&sys);
+        assert_conforming(&sys, |h| 1e-12 * h);
         // Opposite velocities for the two pieces (by the side of each node's elements).
         let side: Vec<Real> = {
             let (nodes, el) = (sys.nodes().unwrap(), sys.elements());
@@ -554,12 +573,104 @@ mod fracture {
             assert_eq!(el.ref_polygon(i).len(), 3, "element {i}");
             assert!((el.f[i] - b).norm() < 1e-9, "element {i}: F = {}", el.f[i]);
         }
-        assert_conforming(&sys);
+        assert_conforming(&sys, |h| 1e-12 * h);
         eprintln!(
             "conforming splits: {} elements from {n0}, {} nodes",
             el.len(),
             sys.nodes().unwrap().len()
         );
+    }
+
+    /// Repeated splits next to cracks keep the mesh conforming: on a jittered block of crossed
+    /// triangles moving with an affine motion, eight rounds each break every n-th intact bond and
+    /// split every element whose centroid lies within 0.3 m of a point (the children and
+    /// bisected halves of the rounds before included, the guards refusing what they must): the
+    /// cascade of a crack that has not reached a free face. For three zones (centre x = 0.7, 1.0,
+    /// 1.1 m; n = 3, 3, 2), after every round every intact bond joins two elements along a common
+    /// edge with two shared nodes and no gap (`assert_conforming`), the areas sum to the block's
+    /// (1e-12) and the nodes' mass and momentum are the block's (1e-12). (Before the fix each of
+    /// the three zones left an intact bond without a shared edge: a broken bond whose far side
+    /// kept its longer edge still claimed its old edge index on the near side and hid the intact
+    /// bond there, so that neighbour was not bisected and kept a hanging node. The calibrated
+    /// B = 1 m case, run past the paper's stop, made 5 such bonds in its first 7 steps of
+    /// splitting.)
+    #[test]
+    fn repeated_splits_beside_cracks_keep_the_mesh_conforming() {
+        for (cx, every) in [(0.7, 3), (1.0, 3), (1.1, 2)] {
+            let (elements, broken) = split_rounds(vec2(cx, 0.55), every);
+            eprintln!(
+                "repeated splits at x = {cx}: {elements} elements from 128, {broken} broken bonds"
+            );
+            assert!(
+                broken > 20 && elements > 4 * 128,
+                "the rounds made cracks and splits: {broken} broken bonds, {elements} elements"
+            );
+        }
+    }
+
+    /// Eight rounds of breaks and splits around `centre` (see the test above), checking the mesh
+    /// after each: (elements, broken bonds) at the end.
+    fn split_rounds(centre: Vec2, every: usize) -> (usize, usize) {
+        let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
+        let mut sys = with_failure(&mesh);
+        assert_eq!(sys.elements().len(), 128);
+        let b = mat2(1.001, 2e-4, -3e-4, 0.999);
+        let bdot = mat2(0.3, -2.0, 1.5, -0.1);
+        {
+            let nodes = sys.nodes_mut().unwrap();
+            for n in 0..nodes.len() {
+                let x = nodes.reference[n];
+                nodes.x[n] = vec2(0.2, -0.1) + b * x;
+                nodes.v[n] = vec2(1.0, 0.5) + bdot * x;
+            }
+        }
+        sys.sync_elements();
+        let area0: Real = sys.elements().area.iter().sum();
+        let (m0, p0) = totals(&sys);
+        for round in 0..8 {
+            let el = sys.elements();
+            let splits: Vec<SplitRequest> = (0..el.len())
+                .filter(|&i| (el.ref_centroid[i] - centre).norm() < 0.3)
+                .map(|i| {
+                    let a = 0.3 + 0.7 * round as Real + 0.11 * i as Real;
+                    let d = |a: Real| vec2(a.cos(), a.sin());
+                    SplitRequest {
+                        element: i as u32,
+                        mode: SplitMode::Shear,
+                        directions: (d(a), d(a + 1.2)),
+                    }
+                })
+                .collect();
+            // Cracks along mesh lines, whose far sides keep their edges when a split beside
+            // them cuts the near side's.
+            let bonds = sys.bonds();
+            let breaks: Vec<u32> = (0..bonds.len())
+                .filter(|&k| {
+                    let [p0, p1] = bonds.ends[k];
+                    bonds.state[k] == BondState::Intact && ((p0 + p1) * 0.5 - centre).norm() < 0.3
+                })
+                .step_by(every)
+                .map(|k| k as u32)
+                .collect();
+            sys.apply_fracture(&breaks, &splits);
+            // Gaps to 1e-12 m, a 1e-12 fraction of the block: each round places new nodes by
+            // the inherited affine map of coordinates of order 1 m, and after eight rounds the
+            // smallest pieces are millimetres across, so a bound relative to their size would
+            // be below the coordinates' round-off (measured up to 1.5e-14 m).
+            assert_conforming(&sys, |_| 1e-12);
+            let area: Real = sys.elements().area.iter().sum();
+            assert!(relative(area, area0) < 1e-12, "round {round}: area {area}");
+            let (m1, p1) = totals(&sys);
+            assert!(relative(m1, m0) < 1e-12, "round {round}: mass {m1} vs {m0}");
+            assert!(
+                (p1 - p0).norm() < 1e-12 * p0.norm(),
+                "round {round}: momentum {p1} vs {p0}"
+            );
+        }
+        let broken = (0..sys.bonds().len())
+            .filter(|&k| sys.bonds().state[k] != BondState::Intact)
+            .count();
+        (sys.elements().len(), broken)
     }
 }
 

@@ -143,13 +143,24 @@ impl Topology<'_> {
         let rho = el.mass[i] / el.area[i];
         let xc = el.ref_centroid[i];
         let ids = nodes.of_element[i];
-        // Bonds on the parent's edges, by edge index.
+        // Bonds on the parent's edges, by edge index, found by their end points: a broken bond
+        // whose far side kept a longer edge (nothing changes across a crack) keeps its old ends
+        // and edge index, so the index alone can name an edge the bond no longer lies on. An
+        // intact bond takes precedence over a broken one on the same edge.
         let mut on_edge: [Option<usize>; 3] = [None; 3];
         for k in 0..self.bonds.len() {
-            if self.bonds.a[k] as usize == i {
-                on_edge[usize::from(self.bonds.edge_index[k][0]).min(2)] = Some(k);
-            } else if self.bonds.b[k] as usize == i {
-                on_edge[usize::from(self.bonds.edge_index[k][1]).min(2)] = Some(k);
+            if self.bonds.a[k] as usize != i && self.bonds.b[k] as usize != i {
+                continue;
+            }
+            let [p0, p1] = self.bonds.ends[k];
+            let Some(e) = (0..3).find(|&e| {
+                let (u, v) = (poly[e], poly[(e + 1) % 3]);
+                (u == p0 && v == p1) || (u == p1 && v == p0)
+            }) else {
+                continue;
+            };
+            if on_edge[e].is_none() || self.bonds.state[k] == BondState::Intact {
+                on_edge[e] = Some(k);
             }
         }
         // New nodes at the cut points, placed by the parent's motion.

@@ -122,8 +122,12 @@ impl System {
         if breaks.is_empty() && splits.is_empty() {
             return None;
         }
-        let before =
-            self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
+        let before = stored_in_bonds(
+            self.nodes.is_some(),
+            &self.bonds,
+            &self.elements,
+            &self.boundary,
+        );
         let pb = self.bond_params.penalty_factor * self.law.elastic().young;
         if let Some(c) = self.contacts.as_mut()
             && !splits.is_empty()
@@ -199,7 +203,12 @@ impl System {
             c.reborn(ends.chain(self.scratch.changed.iter().map(|&e| e as u32)));
         }
         // Energy that left the bonds (broken bonds, re-integrated pieces) is fracture energy.
-        let after = self.bonds.energy(&self.elements) + self.boundary.ground_energy(&self.elements);
+        let after = stored_in_bonds(
+            self.nodes.is_some(),
+            &self.bonds,
+            &self.elements,
+            &self.boundary,
+        );
         self.ledger.fracture += before - after;
         for k in 0..self.scratch.changed.len() {
             self.note_new_element(self.scratch.changed[k]);
@@ -255,4 +264,21 @@ impl System {
         }
         Ok(())
     }
+}
+
+/// The energy stored in the bonds and ground springs, J/m. A conforming continuum's intact bonds
+/// carry no force (their elements share the edge's nodes), so they store nothing: their penalty
+/// energy is not evaluated, and no bond can put a penalty's energy into the ledger there.
+fn stored_in_bonds(
+    conforming: bool,
+    bonds: &crate::bond::Bonds,
+    elements: &crate::element::Elements,
+    boundary: &crate::boundary::Boundary,
+) -> Real {
+    let stored = if conforming {
+        0.0
+    } else {
+        bonds.energy(elements)
+    };
+    stored + boundary.ground_energy(elements)
 }
