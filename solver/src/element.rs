@@ -14,6 +14,7 @@
 //! * Equations of motion: `m c̈ = f_c`, `F̈ = G J⁻¹`.
 
 use crate::geometry;
+use crate::integrator::StrainMeasure;
 use crate::math::{Mat2, Real, Vec2};
 use crate::mesh::Mesh;
 pub(crate) use crate::parallel::RUN;
@@ -221,8 +222,20 @@ impl Elements {
     }
 
     /// Dissolves the mixing cell of element `i` (when a bond inside it breaks or one of its
-    /// elements splits, the cell is no longer one body): every element of it becomes its own cell.
-    pub fn unmix(&mut self, i: usize) {
+    /// elements splits, the cell is no longer one body): every element of it becomes its own
+    /// cell, keeping the stress it carries.
+    ///
+    /// In the cell each element's volumetric strain was the cell's area mean `θ̄`; alone it is
+    /// its own `tr ε` (`ln det F` for the logarithmic strain, `tr U − 2` for Biot's). Taken
+    /// as it is, the difference would change each element's pressure at once and put the
+    /// energy `Σ ½ (λ + μ) A (tr ε − θ̄)²`, which the mean had removed, into the pieces: energy
+    /// from nowhere, 3 kJ of the 420 kJ of work in the splitting cascade of the calibrated
+    /// B = 1 m case run past the paper's stop. So the difference is taken into each element's
+    /// plastic strain as an isotropic eigenstrain, `εp += ½ (tr ε − θ̄) I`: its elastic strain,
+    /// stress and stored energy are those it had in the cell, and from then on it deforms on
+    /// its own. (Nothing is dissipated: the equivalent plastic strain, the softening flag and
+    /// the dissipation are untouched.)
+    pub fn unmix(&mut self, i: usize, strain: StrainMeasure) {
         let id = self.cell[i];
         let mut lo = i;
         while lo > 0 && self.cell[lo - 1] == id {
@@ -231,6 +244,24 @@ impl Elements {
         let mut hi = i + 1;
         while hi < self.len() && self.cell[hi] == id {
             hi += 1;
+        }
+        if hi - lo > 1 {
+            let trace = |f: &Mat2| match strain {
+                StrainMeasure::Log => f.determinant().ln(),
+                StrainMeasure::Biot => (f.norm_squared() + 2.0 * f.determinant()).sqrt() - 2.0,
+            };
+            let (mut area, mut sum) = (0.0, 0.0);
+            for k in lo..hi {
+                area += self.area[k];
+                sum += self.area[k] * trace(&self.f[k]);
+            }
+            let theta = sum / area;
+            for k in lo..hi {
+                let d = trace(&self.f[k]) - theta;
+                if d.is_finite() {
+                    self.plastic[k].plastic_strain += Mat2::identity() * (0.5 * d);
+                }
+            }
         }
         for k in lo..hi {
             self.cell[k] = k as u32;

@@ -519,7 +519,9 @@ mod fracture {
 
     /// A conforming split conserves mass and linear momentum to 1e-12 relative and keeps the mesh
     /// conforming: on a block of jittered crossed triangles moving with an affine motion
-    /// (translation, stretch, spin rate), splits in shear of several interior triangles leave
+    /// (translation, stretch, spin rate), splits in shear of five interior triangles (element 6,
+    /// not 5, since the guards cover the bisected neighbours: both of element 5's lines would
+    /// leave a neighbour half with an angle below 10°) leave
     /// every element a triangle whose F is the imposed one (1e-9), every intact bond with zero
     /// gap, the areas summing to the block's (1e-12), and more elements than before (each split
     /// adds one or two pieces plus one half per bisected neighbour).
@@ -541,7 +543,7 @@ mod fracture {
         let n0 = sys.elements().len();
         let area0: Real = sys.elements().area.iter().sum();
         let (m0, p0) = totals(&sys);
-        let splits: Vec<SplitRequest> = [5usize, 37, 66, 90, 121]
+        let splits: Vec<SplitRequest> = [6usize, 37, 66, 90, 121]
             .iter()
             .enumerate()
             .map(|(k, &e)| {
@@ -581,6 +583,71 @@ mod fracture {
         );
     }
 
+    /// A crack through a mixing cell keeps the stress its elements carry: on a fanned 8 × 4
+    /// block of mixing cells under a non-uniform displacement (so a cell's triangles differ in
+    /// volumetric strain and the mean is active), breaking one bond inside every cell dissolves
+    /// the cells and leaves every element's stress as it was, to 1e-9 of the largest stress,
+    /// and the elements' stored energy to 1e-9 relative, for the logarithmic and Biot strains.
+    /// (Without the eigenstrain each element's volumetric strain would jump from the cell's
+    /// mean to its own: with the logarithmic strain the stresses moved by up to 19% of the
+    /// largest and the stored energy rose by 2.3%, 708.2 to 724.7 J/m.)
+    #[test]
+    fn crack_through_a_mixing_cell_keeps_the_stress() {
+        for strain in [StrainMeasure::Log, StrainMeasure::Biot] {
+            let cells = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4);
+            let m = cells.fanned();
+            let mut sys = conforming(
+                &m,
+                IntegratorParams {
+                    strain,
+                    ..IntegratorParams::default()
+                },
+            );
+            let size = SizeEffect {
+                curve: SizeStrength::Constant,
+                ..SizeEffect::default()
+            };
+            sys.enable_failure(FailureParams::default(), PEAK, size);
+            let sizes: Vec<usize> = cells.polygons.iter().map(Vec::len).collect();
+            sys.elements_mut().set_cells(&sizes);
+            displace(&mut sys, |x| {
+                vec2(
+                    1e-4 * (3.0 * x.x).sin() * (2.0 * x.y).cos(),
+                    2e-4 * x.x * x.x * x.y - 1e-4 * x.y,
+                )
+            });
+            let (e0, _) = sys.compute_forces();
+            let before = sys.elements().stress.clone();
+            let el = sys.elements();
+            let bonds = sys.bonds();
+            let mut seen = std::collections::BTreeSet::new();
+            let breaks: Vec<u32> = (0..bonds.len())
+                .filter(|&k| {
+                    let (a, b) = (bonds.a[k] as usize, bonds.b[k] as usize);
+                    el.cell[a] == el.cell[b] && seen.insert(el.cell[a])
+                })
+                .map(|k| k as u32)
+                .collect();
+            assert_eq!(breaks.len(), 32, "one bond in each cell");
+            sys.apply_fracture(&breaks, &[]);
+            assert!((0..sys.elements().len()).all(|i| sys.elements().cell[i] == i as u32));
+            let (e1, _) = sys.compute_forces();
+            let scale = before.iter().map(|s| s.norm()).fold(0.0, Real::max);
+            let worst = (0..before.len())
+                .map(|i| (sys.elements().stress[i] - before[i]).norm())
+                .fold(0.0, Real::max);
+            eprintln!(
+                "{strain:?}: stress change {:.2e} of the largest, energy {e0:.6e} -> {e1:.6e}",
+                worst / scale
+            );
+            assert!(
+                worst <= 1e-9 * scale,
+                "{strain:?}: stress moved by {worst:e}"
+            );
+            assert!(relative(e1, e0) < 1e-9, "{strain:?}: energy {e0} -> {e1}");
+        }
+    }
+
     /// Repeated splits next to cracks keep the mesh conforming: on a jittered block of crossed
     /// triangles moving with an affine motion, eight rounds each break every n-th intact bond and
     /// split every element whose centroid lies within 0.3 m of a point (the children and
@@ -602,7 +669,7 @@ mod fracture {
                 "repeated splits at x = {cx}: {elements} elements from 128, {broken} broken bonds"
             );
             assert!(
-                broken > 20 && elements > 4 * 128,
+                broken > 20 && elements > 3 * 128,
                 "the rounds made cracks and splits: {broken} broken bonds, {elements} elements"
             );
         }

@@ -20,6 +20,7 @@ fn main() {
         match k {
             "min_size_fraction" => scene.failure.min_size_fraction = v.parse().unwrap(),
             "min_area_fraction" => scene.failure.min_area_fraction = v.parse().unwrap(),
+            "cells" if v == "crossed" => scene.mesh.cells = solver::Cells::Crossed,
             "safety" => scene.numerics.safety_factor = v.parse().unwrap(),
             _ => panic!("unknown {k}"),
         }
@@ -40,7 +41,7 @@ fn main() {
         let amin = el.area.iter().copied().fold(f64::INFINITY, f64::min);
         let splits = c.shear_splits + c.tension_splits;
         let (err, _) = sys.energy_error();
-        if el.len() != last.0 || splits != last.1 || s % 20 == 0 || r.is_err() {
+        if el.len() != last.0 || splits != last.1 || s % 2000 == 0 || r.is_err() {
             println!(
                 "step {s} t {:.6} el {} splits {splits} refused {} dt {:.3e} vmax {:.3e} amin {:.2e} KE {:.3e} Eel {:.3e} W {:.3e} pl {:.3e} frac {:.3e} fric {:.3e} err {:.2e}",
                 sys.time(),

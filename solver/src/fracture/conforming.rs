@@ -101,9 +101,53 @@ fn fan_quad(q: &[Vec2]) -> [Vec<Vec2>; 2] {
 }
 
 impl Topology<'_> {
+    /// Whether every triangle `cut` would make passes the guards' smallest area and angle: the
+    /// children as fanned (the quadrilateral's two triangles) and the halves of each neighbour
+    /// bisected across an intact edge (`on_edge`, the parent's bonds by edge index).
+    fn made_triangles_pass(
+        &self,
+        cut: &Cut,
+        on_edge: &[Option<usize>; 3],
+        i: usize,
+        guards: &SplitGuards,
+    ) -> bool {
+        let passes = |t: &[Vec2]| {
+            geometry::signed_area(t) >= guards.min_area
+                && geometry::min_interior_angle(t) >= guards.min_angle_rad
+        };
+        for piece in &cut.pieces {
+            if piece.len() == 4 && !fan_quad(piece).iter().all(|t| passes(t)) {
+                return false;
+            }
+        }
+        for &(k, x) in &cut.points {
+            let Some(b) = on_edge[k] else { continue };
+            if self.bonds.state[b] != BondState::Intact {
+                continue;
+            }
+            let other = if self.bonds.a[b] as usize == i {
+                self.bonds.b[b] as usize
+            } else {
+                self.bonds.a[b] as usize
+            };
+            let q = self.elements.ref_polygon(other);
+            let Some(e) = (0..3).find(|&e| on_segment(&x, &q[e], &q[(e + 1) % 3])) else {
+                continue;
+            };
+            let (u0, u1, w) = (q[e], q[(e + 1) % 3], q[(e + 2) % 3]);
+            if !passes(&[u0, x, w]) || !passes(&[x, u1, w]) {
+                return false;
+            }
+        }
+        true
+    }
+
     /// Splits triangle `i` of a conforming continuum through its centroid along the better of
     /// two current-frame directions (as [`Topology::split_element`]; the guards apply to the two
-    /// children before the quadrilateral is fanned). `i` keeps one piece, the others and the
+    /// children before the quadrilateral is fanned, and their smallest area and angle to every
+    /// triangle the split makes: the fan's two and each bisected neighbour's halves, which
+    /// unguarded made slivers of 1% of the smallest element's area that cut the step 30-fold in
+    /// the calibrated B = 1 m case run past the paper's stop). `i` keeps one piece, the others and the
     /// second halves of bisected neighbours are appended. Returns each appended element with the
     /// element it came from (the parent, or the bisected neighbour that keeps its first half),
     /// or `None` if the guards refuse both lines.
@@ -118,31 +162,6 @@ impl Topology<'_> {
         if poly.len() != 3 {
             return None;
         }
-        let parent_area = el.area[i];
-        let finv = el.f[i].try_inverse().unwrap_or_else(Mat2::identity);
-        let mut best: Option<(Cut, Real)> = None;
-        for d in [d1, d2] {
-            let dr = finv * d;
-            if dr.norm() == 0.0 {
-                continue;
-            }
-            let Some(cut) = cut_triangle(&poly, dr) else {
-                continue;
-            };
-            let [p1, p2] = &cut.pieces;
-            let (a1, a2) = (geometry::signed_area(p1), geometry::signed_area(p2));
-            let ok = a1.min(a2) >= guards.min_area.max(guards.min_area_fraction * parent_area)
-                && geometry::min_interior_angle(p1) >= guards.min_angle_rad
-                && geometry::min_interior_angle(p2) >= guards.min_angle_rad;
-            if ok && best.as_ref().is_none_or(|b| a1.min(a2) > b.1) {
-                best = Some((cut, a1.min(a2)));
-            }
-        }
-        let (cut, _) = best?;
-        let nodes = self.nodes.as_deref_mut()?;
-        let rho = el.mass[i] / el.area[i];
-        let xc = el.ref_centroid[i];
-        let ids = nodes.of_element[i];
         // Bonds on the parent's edges, by edge index, found by their end points: a broken bond
         // whose far side kept a longer edge (nothing changes across a crack) keeps its old ends
         // and edge index, so the index alone can name an edge the bond no longer lies on. An
@@ -163,6 +182,32 @@ impl Topology<'_> {
                 on_edge[e] = Some(k);
             }
         }
+        let parent_area = el.area[i];
+        let finv = el.f[i].try_inverse().unwrap_or_else(Mat2::identity);
+        let mut best: Option<(Cut, Real)> = None;
+        for d in [d1, d2] {
+            let dr = finv * d;
+            if dr.norm() == 0.0 {
+                continue;
+            }
+            let Some(cut) = cut_triangle(&poly, dr) else {
+                continue;
+            };
+            let [p1, p2] = &cut.pieces;
+            let (a1, a2) = (geometry::signed_area(p1), geometry::signed_area(p2));
+            let ok = a1.min(a2) >= guards.min_area.max(guards.min_area_fraction * parent_area)
+                && geometry::min_interior_angle(p1) >= guards.min_angle_rad
+                && geometry::min_interior_angle(p2) >= guards.min_angle_rad
+                && self.made_triangles_pass(&cut, &on_edge, i, guards);
+            if ok && best.as_ref().is_none_or(|b| a1.min(a2) > b.1) {
+                best = Some((cut, a1.min(a2)));
+            }
+        }
+        let (cut, _) = best?;
+        let nodes = self.nodes.as_deref_mut()?;
+        let rho = el.mass[i] / el.area[i];
+        let xc = el.ref_centroid[i];
+        let ids = nodes.of_element[i];
         // New nodes at the cut points, placed by the parent's motion.
         let mut point_node: Vec<(Vec2, u32)> = Vec::new();
         for &(k, x) in &cut.points {
@@ -228,7 +273,7 @@ impl Topology<'_> {
             let Some(e) = (0..3).find(|&e| on_segment(&x, &q[e], &q[(e + 1) % 3])) else {
                 continue;
             };
-            self.elements.unmix(other);
+            self.elements.unmix(other, self.strain);
             let (u0, u1, w) = (q[e], q[(e + 1) % 3], q[(e + 2) % 3]);
             let qids = nodes.of_element[other];
             let (n0, n1, nw) = (qids[e], qids[(e + 1) % 3], qids[(e + 2) % 3]);

@@ -254,14 +254,14 @@ impl Failure {
             // A crack through a mixing cell: its elements no longer deform as one body.
             let (a, b) = (topo.bonds.a[k as usize], topo.bonds.b[k as usize]);
             if topo.elements.cell[a as usize] == topo.elements.cell[b as usize] {
-                topo.elements.unmix(a as usize);
+                topo.elements.unmix(a as usize, topo.strain);
             }
         }
         let mut stuck = None;
         self.counts.bonds_broken += breaks.len() as u64;
         for s in splits {
             let i = s.element as usize;
-            topo.elements.unmix(i);
+            topo.elements.unmix(i, topo.strain);
             let pieces = if topo.nodes.is_some() {
                 topo.split_conforming(i, s.directions, &self.guards)
             } else {

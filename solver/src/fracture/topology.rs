@@ -37,6 +37,9 @@ pub struct Topology<'a> {
     /// The nodes of a conforming continuum (none: bonded), which a split keeps conforming
     /// ([`Topology::split_conforming`]).
     pub nodes: Option<&'a mut crate::nodes::Nodes>,
+    /// The strain measure of the elements, which a dissolved mixing cell needs
+    /// ([`Elements::unmix`]).
+    pub strain: crate::integrator::StrainMeasure,
 }
 
 impl Topology<'_> {

@@ -158,6 +158,7 @@ impl System {
             bonds: &mut self.bonds,
             boundary: &mut self.boundary,
             nodes: self.nodes.as_mut(),
+            strain: self.integrator.strain,
         };
         let stuck = failure.apply(topo, breaks, splits, pb, &mut self.scratch.changed);
         if let Some(nodes) = self.nodes.as_mut() {
