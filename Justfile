@@ -6,7 +6,7 @@ study NAME *ARGS:
 
 # Regenerate the committed reports of every built-in study (cached cases are reused)
 reports:
-    for s in smoke size-effect calibration calibration-fraction length-scale mesh-convergence mesh-peak fluidity size-strength speed-accuracy stability stability-contact domain limit-load; do cargo study $s --quiet || exit 1; done
+    for s in smoke size-effect fragmentation calibration calibration-fraction length-scale mesh-convergence mesh-peak fluidity size-strength speed-accuracy stability stability-contact domain limit-load; do cargo study $s --quiet || exit 1; done
 
 # The test command of the README (what CI runs)
 test:

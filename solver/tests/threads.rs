@@ -43,8 +43,9 @@ fn same_on_any_thread_count(scene: &Scene) -> Outcome {
 }
 
 /// Claim: a case that fractures (the paper's point checks at base strength on the conforming
-/// mixed cells, B = 0.6 m, density 3, 30 ms: bonds break, nodes are duplicated, triangles split and
-/// the neighbours are bisected) gives the same outcome on any thread count. Reference: the run on
+/// mixed cells, B = 0.6 m, density 3, 22 ms, past the paper's stop: bonds break, nodes are
+/// duplicated, triangles split, the neighbours are bisected and refused splits change nothing)
+/// gives the same outcome on any thread count. Reference: the run on
 /// the calling thread alone; tolerance: none (bit-identical), and something must have broken.
 #[test]
 fn fracturing_case_is_bit_identical_on_1_2_and_4_threads() {
@@ -52,9 +53,13 @@ fn fracturing_case_is_bit_identical_on_1_2_and_4_threads() {
     let mut s = conforming(Scene::paper(0.6));
     s.mesh.density = 3.0;
     s.strength.curve = solver::strength::SizeStrength::Constant;
-    s.run.end_time = 0.03;
-    s.run.output_interval = 0.005;
-    s.run.frames = vec![0.015, 0.03];
+    // Past the paper's stop: since the guards cover every triangle a split makes, an element
+    // here asks for a split they refuse at 20 ms, before any mesh line has broken; by 22 ms 27
+    // lines have broken and 35 triangles split (by 24 ms 452 and 348, in ten times the time).
+    s.failure.stop_at_minimum = false;
+    s.run.end_time = 0.022;
+    s.run.output_interval = 0.002;
+    s.run.frames = vec![0.015, 0.022];
     let out = same_on_any_thread_count(&s);
     let last = out.history.last().unwrap();
     eprintln!(

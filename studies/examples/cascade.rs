@@ -31,6 +31,8 @@ fn main() {
     println!("{:?} {:?} at {t0}", out.status, out.reason);
     let sys = sim.system_mut();
     let mut last = (0usize, 0u64);
+    let mut rebuilds = sys.contacts().map_or(0, |c| c.broad_rebuilds().0);
+    let mut quiet_rebuilds = 0u64;
     for s in 0..n {
         let r = sys.step();
         let dt = sys.time_step();
@@ -41,6 +43,23 @@ fn main() {
         let amin = el.area.iter().copied().fold(f64::INFINITY, f64::min);
         let splits = c.shear_splits + c.tension_splits;
         let (err, _) = sys.energy_error();
+        let now = sys.contacts().map_or(0, |c| c.broad_rebuilds().0);
+        if now != rebuilds && el.len() == last.0 {
+            quiet_rebuilds += now - rebuilds;
+        }
+        rebuilds = now;
+        if s % 2000 == 0 {
+            let (imax, _) = (0..el.len()).fold((0, 0.0), |(bi, bv), i| {
+                let v = el.v[i].norm();
+                if v > bv { (i, v) } else { (bi, bv) }
+            });
+            println!(
+                "  rebuilds {now}, {quiet_rebuilds} without a split; fastest element {imax} v {:.3e} |fdot| {:.3e} area {:.2e}",
+                el.v[imax].norm(),
+                el.fdot[imax].norm(),
+                el.area[imax]
+            );
+        }
         if el.len() != last.0 || splits != last.1 || s % 2000 == 0 || r.is_err() {
             println!(
                 "step {s} t {:.6} el {} splits {splits} refused {} dt {:.3e} vmax {:.3e} amin {:.2e} KE {:.3e} Eel {:.3e} W {:.3e} pl {:.3e} frac {:.3e} fric {:.3e} err {:.2e}",

@@ -23,6 +23,10 @@ pub const BUILTIN: &[Builtin] = &[
         text: include_str!("../defs/size-effect.toml"),
     },
     Builtin {
+        name: "fragmentation",
+        text: include_str!("../defs/fragmentation.toml"),
+    },
+    Builtin {
         name: "calibration",
         text: include_str!("../defs/calibration.toml"),
     },

@@ -129,6 +129,12 @@ fn quoted(study: &str) -> &'static [f64] {
             // continuum's peaks at 7.4 /m (`--set strength.curve.rate=7.4`).
             43.7, 75.9, 120.9, 7.4, 0.60, 5137.0, 7.0e-7, 4.2e-7, 1.4e-7, 43.6, 76.1,
         ],
+        // `size-effect`'s stop of the same case (45.2 MPa at 0.365 s); from the case's
+        // `history.csv` (no results column holds them): the time of the last splits before the
+        // peak, the length of the shattering (3 ms), the paper's first frame time; and the
+        // B = 0.6 m run past the stop that the study leaves out (its bursts at 0.43 and 0.47 s,
+        // 85.2 MPa at 0.5 s).
+        "fragmentation" => &[45.2, 0.365, 0.386, 3.0, 0.12, 0.43, 0.47, 85.2],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests

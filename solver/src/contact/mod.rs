@@ -489,6 +489,12 @@ impl Contacts {
         energy
     }
 
+    /// Forgets what [`Contacts::before_splits`] measured, when no split went ahead.
+    pub fn cancel_splits(&mut self) {
+        self.split_pairs.clear();
+        self.split_indenter.clear();
+    }
+
     /// Elements `parents` are about to split: the energy of every pair of theirs that touched at
     /// the last evaluation is measured at the current placement, for [`Contacts::after_splits`]
     /// to hand to the children ([`birth`]). (The tangential springs of the child that keeps the

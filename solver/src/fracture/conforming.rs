@@ -204,6 +204,9 @@ impl Topology<'_> {
             }
         }
         let (cut, _) = best?;
+        // The split goes ahead: the parent's mixing cell dissolves (a refused split leaves it).
+        self.elements.unmix(i, self.strain);
+        let el = &*self.elements;
         let nodes = self.nodes.as_deref_mut()?;
         let rho = el.mass[i] / el.area[i];
         let xc = el.ref_centroid[i];

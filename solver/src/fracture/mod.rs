@@ -261,10 +261,11 @@ impl Failure {
         self.counts.bonds_broken += breaks.len() as u64;
         for s in splits {
             let i = s.element as usize;
-            topo.elements.unmix(i, topo.strain);
             let pieces = if topo.nodes.is_some() {
+                // Dissolves the parent's cell itself, only if the split goes ahead.
                 topo.split_conforming(i, s.directions, &self.guards)
             } else {
+                topo.elements.unmix(i, topo.strain);
                 topo.split_element(i, s.directions, &self.guards, ground_penalty)
                     .map(|j| vec![(i, j)])
             };

@@ -161,6 +161,16 @@ impl System {
             strain: self.integrator.strain,
         };
         let stuck = failure.apply(topo, breaks, splits, pb, &mut self.scratch.changed);
+        if breaks.is_empty() && self.scratch.changed.is_empty() {
+            // Every split was refused: nothing changed, so nothing is re-assigned or rebuilt
+            // (past the paper's stop, elements at the minimum size ask to split every step, and
+            // each rebuild of the broad phase, the limits and the neighbourhoods cost more than
+            // the step).
+            if let Some(c) = self.contacts.as_mut() {
+                c.cancel_splits();
+            }
+            return stuck;
+        }
         if let Some(nodes) = self.nodes.as_mut() {
             // Cracks open where they separate the elements around a node: the nodes of every
             // broken line and of every element a split made or changed.
