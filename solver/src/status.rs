@@ -40,8 +40,9 @@ pub enum Halt {
         /// The relative balance error.
         error: f64,
     },
-    /// An element met a split criterion but is already at the minimum size: the paper's stop on
-    /// "elements with near-zero area".
+    /// An element met a split criterion but no split of it passes the guards (its pieces would
+    /// be below the minimum size, or slivers): the paper's stop on "elements with near-zero
+    /// area".
     MinimumSize {
         /// Step at which it was detected.
         step: u64,
@@ -87,7 +88,7 @@ impl std::fmt::Display for Halt {
             ),
             Halt::MinimumSize { step, element } => write!(
                 f,
-                "element {element} meets a split criterion at the minimum size at step {step}"
+                "element {element} meets a split criterion but cannot split (minimum size or sliver) at step {step}"
             ),
             Halt::Degenerate { step, element, det } => {
                 write!(

@@ -387,7 +387,8 @@ fn rising_note(df: &DataFrame) -> Result<String> {
             md,
             "\nIn {at_stop} of {total} cases the run stopped with the pressure still rising (\"still \
              rising\": the peak lies in the last output interval): an element met a split \
-             criterion at the minimum split size, the paper's stop (\"elements with near-zero area \
+             criterion but could not split (at the minimum split size, or into slivers), the \
+             paper's stop (\"elements with near-zero area \
              signalling global failure\"), so their peak is the pressure at that failure event, \
              not a maximum the pressure turned back from."
         );
