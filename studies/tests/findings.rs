@@ -133,8 +133,8 @@ fn quoted(study: &str) -> &'static [f64] {
         // `history.csv` (no results column holds them): the time of the last splits before the
         // peak, the length of the shattering (3 ms), the paper's first frame time; and the
         // B = 0.6 m run past the stop that the study leaves out (its bursts at 0.43 and 0.47 s,
-        // 85.2 MPa at 0.5 s).
-        "fragmentation" => &[45.2, 0.365, 0.386, 3.0, 0.12, 0.43, 0.47, 85.2],
+        // 85.2 MPa at 0.5 s); the kinetic energy at the failure (16.6 kJ/m, `history.csv`).
+        "fragmentation" => &[45.2, 0.365, 0.386, 3.0, 0.12, 0.43, 0.47, 85.2, 16.6],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests
