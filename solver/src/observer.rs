@@ -62,6 +62,8 @@ pub struct HistoryRow {
     pub fragment_area_mean: Real,
     /// Largest area of the fragments other than the largest, m².
     pub fragment_area_max: Real,
+    /// Fragmented area: the total area of every element outside the largest fragment, m².
+    pub fragmented_area: Real,
     /// Kinetic energy, J/m.
     pub kinetic: Real,
     /// Elastic energy of elements and bonds, J/m.

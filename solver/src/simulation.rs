@@ -223,7 +223,7 @@ impl Simulation {
             .failure()
             .map_or(0, |f| f.counts.shear_splits + f.counts.tension_splits);
         let (ids, count) = fragments(sys.elements.len(), &sys.bonds);
-        let (frag_mean, frag_max) = fragment_sizes(&ids, count, &sys.elements.area);
+        let sizes = fragment_sizes(&ids, count, &sys.elements.area);
         HistoryRow {
             time: sys.time(),
             penetration: self.penetration(),
@@ -234,8 +234,9 @@ impl Simulation {
             bonds_broken: broken,
             splits,
             fragments: count as u64,
-            fragment_area_mean: frag_mean,
-            fragment_area_max: frag_max,
+            fragment_area_mean: sizes.mean,
+            fragment_area_max: sizes.max,
+            fragmented_area: sizes.total,
             kinetic: e.kinetic,
             elastic: e.elastic_elements + e.elastic_bonds,
             contact: e.contact,

@@ -159,6 +159,14 @@ pub enum SizeMeasure {
     /// order of the material's length (Bažant's `σ_N = B f_t (1 + D/D0)^-½` tends to a constant
     /// as `D → 0`).
     Contact,
+    /// The contact measure for the layer, and a loose piece's own size where that is smaller:
+    /// `L = min(max(contact_fraction × indenter.width, failure.averaging_length), √A_f)`, with
+    /// `A_f` the area of the element's fragment. The largest fragment (the layer) is far larger
+    /// than the loaded size, so it keeps the contact measure; a piece that comes loose takes the
+    /// strength of its own size, as the paper's §1 has it ("the strength characteristics of the
+    /// fragments can be influenced by their size"), which makes the small pieces of a cascade
+    /// stronger than the layer they came from.
+    ContactOrFragment,
 }
 
 /// The size effect of a scene.

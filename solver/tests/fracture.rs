@@ -427,3 +427,55 @@ fn contact_measure_scales_every_element_by_the_loaded_size() {
         );
     }
 }
+
+/// The contact-or-fragment size measure: the layer keeps the loaded size, a loose piece takes its
+/// own. A row of four 0.1 m squares with `κB = 0.25 × 0.6 m = 0.15 m`: while it is one piece
+/// (`√A = 0.2 m`) every element takes `s(0.15)`; once the bond between the third and fourth
+/// breaks, the three (`√A = 0.173 m`, still above κB) keep `s(0.15)` and the loose square takes
+/// `s(0.1)`, its own size. Exact to 1e-12 (the factors are the curve's at those sizes).
+#[test]
+fn contact_or_fragment_measure_gives_a_loose_piece_its_own_size() {
+    let curve = SizeStrength::Exponential {
+        l0: 0.32,
+        rate: 7.6,
+        cap: 1000.0,
+    };
+    let mut sys = System::new(
+        &mesh::structured_quads(vec2(0.0, 0.0), 0.4, 0.1, 4, 1),
+        Elastic::default(),
+        BondParams::default(),
+        IntegratorParams::default(),
+    );
+    sys.enable_failure(
+        FailureParams::default(),
+        ICE,
+        SizeEffect {
+            curve: curve.clone(),
+            measure: SizeMeasure::ContactOrFragment,
+            contact_fraction: 0.25,
+            contact_width: 0.6,
+        },
+    );
+    let (layer, own) = (curve.factor(0.15), curve.factor(0.1));
+    assert!(own > layer && layer > 1.0);
+    // One piece: installing failure sets the factors.
+    for (i, s) in sys.elements().size_factor.iter().enumerate() {
+        assert!(
+            (s - layer).abs() < 1e-12,
+            "element {i}: {s} against {layer}"
+        );
+    }
+    let b = sys.bonds();
+    let k = (0..b.len())
+        .find(|&k| (b.a[k].min(b.b[k]), b.a[k].max(b.b[k])) == (2, 3))
+        .expect("a bond between the third and fourth squares") as u32;
+    assert_eq!(sys.apply_fracture(&[k], &[]), None);
+    let f = &sys.elements().size_factor;
+    for (i, want) in [(0, layer), (1, layer), (2, layer), (3, own)] {
+        assert!(
+            (f[i] - want).abs() < 1e-12,
+            "element {i}: {} against {want}",
+            f[i]
+        );
+    }
+}

@@ -26,7 +26,8 @@ pub const TIMING_COLUMNS: [&str; 2] = ["wall_s", "element_steps_per_s"];
 /// [`CaseStatus`]; [`statuses`] reads it back typed), `reason`, `p_peak_mpa`, `t_peak_s`,
 /// `penetration_peak_m`, `peak_at_end` (the peak lies in the last output interval: the pressure
 /// was still rising when the run ended), `p_end_mpa`, `steps`, `dt_s`, `elements`,
-/// `elements_end`, `bonds`, `bonds_broken`, `fragments`, `splits`, `plastic_share` (plastic
+/// `elements_end`, `bonds`, `bonds_broken`, `fragments`, `fragmented_area_m2` (every element
+/// outside the largest fragment), `splits`, `plastic_share` (plastic
 /// dissipation over the indenter's work, at the end), `balance_error`, `element_steps`,
 /// `wall_s`, `element_steps_per_s`.
 pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
@@ -142,6 +143,7 @@ pub fn table(study: &StudyDef, results: &[CaseResult]) -> Result<DataFrame> {
     cols.push(int("bonds", &|s| s.counters.bonds as u64));
     cols.push(int("bonds_broken", &|s| s.last.bonds_broken));
     cols.push(int("fragments", &|s| s.last.fragments));
+    cols.push(opt("fragmented_area_m2", &|s| s.last.fragmented_area));
     cols.push(int("splits", &|s| s.last.splits));
     // What share of the indenter's work the plastic flow has dissipated by the end.
     cols.push(opt("plastic_share", &|s| {

@@ -129,12 +129,21 @@ fn quoted(study: &str) -> &'static [f64] {
             // continuum's peaks at 7.4 /m (`--set strength.curve.rate=7.4`).
             43.7, 75.9, 120.9, 7.4, 0.60, 5137.0, 7.0e-7, 4.2e-7, 1.4e-7, 43.6, 76.1,
         ],
-        // `size-effect`'s stop of the same case (45.2 MPa at 0.365 s); from the case's
-        // `history.csv` (no results column holds them): the time of the last splits before the
-        // peak, the length of the shattering (3 ms), the paper's first frame time; and the
-        // B = 0.6 m run past the stop that the study leaves out (its bursts at 0.43 and 0.47 s,
-        // 85.2 MPa at 0.5 s); the kinetic energy at the failure (16.6 kJ/m, `history.csv`).
-        "fragmentation" => &[45.2, 0.365, 0.386, 3.0, 0.12, 0.43, 0.47, 85.2, 16.6],
+        // `size-effect`'s stop of the same case (45.2 MPa at 0.365 s); from the cases'
+        // `history.csv` (no results column holds them): the first splits (0.366 s), the second
+        // case's cascade (0.374 s, 5 ms after the preset's), its dip (42.9 MPa at 0.377 s, 1657
+        // splits); from `studies/examples/separation.rs` on the preset from 0.36 s: the pairs at
+        // its cascade (0.370 s: 1297 of 2166 touching pairs separated, 4723 separations; 43 of
+        // its 130 separations before the first split with a 1 ms hold), the hold alone (about
+        // 38 MPa, 83% of its peak; 3166 splits by 0.382 s) and fragment-size strength alone
+        // (collapse at 0.371 s); the 1 ms hold; the step past the cascade (5e-7 s, 17 times
+        // below) and s(κB) = 3.37; the preset's case before the snapped cut (47.6 MPa at
+        // 0.386 s); the paper's first frame time; the target area (0.25 B²).
+        "fragmentation" => &[
+            45.2, 0.365, 0.366, 0.374, 5.0, 42.9, 0.377, 1657.0, 0.370, 1297.0, 2166.0, 4723.0,
+            38.0, 83.0, 3166.0, 0.382, 0.371, 1.0, 5e-7, 17.0, 3.37, 47.6, 0.386, 0.12, 43.0,
+            130.0, 0.25,
+        ],
         // The 1% criterion on the peak.
         "domain" => &[1.0],
         // The 1% criterion of the domain test and the 5% criterion of the classical-limit tests

@@ -112,10 +112,9 @@ fn results_table_is_identical_with_one_and_two_jobs() {
 }
 
 /// Two cases on the conforming continuum that fracture (the paper's point checks on mixed cells
-/// at base strength, s = 1, density 3, 25 ms: bonds break and elements split at the punch corner,
-/// so nodes are duplicated and triangles cut; the paper's stop is off, so a split the guards
-/// refuse does not end the run): the results table is identical with one and two jobs and with
-/// two threads per case, and something broke.
+/// at base strength, s = 1, density 3, 30 ms: bonds break and elements split at the punch corner,
+/// so nodes are duplicated and triangles cut): the results table is identical with one and two
+/// jobs and with two threads per case, and something broke.
 #[test]
 fn conforming_fracture_is_identical_with_one_and_two_jobs() {
     let study = small(
@@ -124,8 +123,7 @@ fn conforming_fracture_is_identical_with_one_and_two_jobs() {
         [scene]
         mesh = { cells = "mixed", continuum = "conforming", density = 3 }
         strength.curve = { kind = "constant" }
-        failure.stop_at_minimum = false
-        run = { end_time = 0.025, output_interval = 0.005 }
+        run = { end_time = 0.03, output_interval = 0.005 }
         [axes]
         indenter.width = [1.0, 0.6]
         "#,

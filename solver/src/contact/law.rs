@@ -11,7 +11,8 @@
 //! first met (the faces of a fresh crack, for example) interact with `c_i = 2 MPa`, `φ_i = 30°`; once
 //! the pair has separated (no contact point left in some step), its cohesion and friction drop to the
 //! near-zero separation values for good ("during separation, the interaction cohesion and friction
-//! parameters will assume near-zero values"). Both sets are parameters.
+//! parameters will assume near-zero values"). Both sets are parameters, and so is how long a pair
+//! must stay apart to count as separated (`separation_time`, default 0: one step).
 
 use crate::math::Real;
 use serde::{Deserialize, Serialize};
@@ -32,6 +33,10 @@ pub struct ContactParams {
     pub separation_friction_deg: Real,
     /// Cohesion after separation, Pa (default: 0, "near-zero").
     pub separation_cohesion: Real,
+    /// How long a pair must stay out of touch to have separated, s (default: 0, the first step
+    /// without a contact point). A pair that touches again within it keeps the in-touch values,
+    /// so a vibration that parts two faces for a few steps does not take their cohesion.
+    pub separation_time: Real,
     /// Verlet skin as a fraction of the smallest element size, − (default: 0.5).
     pub skin: Real,
     /// How the normal force is found (default: potential).
@@ -62,6 +67,7 @@ impl Default for ContactParams {
             cohesion: 2e6,
             separation_friction_deg: 0.0,
             separation_cohesion: 0.0,
+            separation_time: 0.0,
             skin: 0.5,
             method: ContactMethod::Potential,
         }
@@ -108,6 +114,12 @@ impl ContactParams {
             self.separation_cohesion,
             |v| v >= 0.0,
             "a cohesion >= 0 in Pa",
+        )?;
+        check(
+            "separation_time",
+            self.separation_time,
+            |v| v >= 0.0,
+            "a time >= 0 in s",
         )?;
         check(
             "skin",

@@ -134,6 +134,8 @@ pub struct Contacts {
     split_indenter: Vec<(u32, Real)>,
     shapes: Shapes,
     scratch: Scratch,
+    /// Time of the last evaluation (the sum of its steps), s: the pair history's clock.
+    clock: Real,
 }
 
 impl Contacts {
@@ -160,6 +162,7 @@ impl Contacts {
             split_indenter: Vec::new(),
             shapes: Shapes::default(),
             scratch: Scratch::default(),
+            clock: 0.0,
         };
         c.rebuild_neighbours(elements, bonds);
         c
@@ -281,6 +284,7 @@ impl Contacts {
         indenter: Option<&Indenter>,
         dt: Real,
     ) -> Real {
+        self.clock += dt;
         if self.broad.needs_rebuild(el, indenter.map(|i| i.bottom)) {
             self.update_free_edges(el, bonds);
             let ind = indenter.map(|i| i.aabb());
@@ -319,7 +323,8 @@ impl Contacts {
         // Pair history: new pairs start in touch; a pair with no contact point has separated.
         scratch.touching.sort_unstable();
         scratch.touching.dedup();
-        self.history.end_step(&scratch.touching);
+        self.history
+            .end_step(&scratch.touching, self.clock, self.params.separation_time);
         let (points_ind, e_ind) = match indenter {
             Some(ind) => self.indenter_contacts(el, ind, &mut scratch),
             None => {
@@ -440,7 +445,8 @@ impl Contacts {
         let points_ee = scratch.touching.len();
         scratch.touching.sort_unstable();
         scratch.touching.dedup();
-        self.history.end_step(&scratch.touching);
+        self.history
+            .end_step(&scratch.touching, self.clock, self.params.separation_time);
         self.indenter.force = Vec2::zeros();
         self.indenter.contact_length = 0.0;
         self.indenter.points.clear();
@@ -752,6 +758,12 @@ impl Contacts {
             })
             .sum();
         points + general
+    }
+
+    /// How the pairs in contact stand: touching in touch or separated, holding, and the
+    /// separations and re-touches so far.
+    pub fn pair_counts(&self) -> history::PairCounts {
+        self.history.counts(self.clock)
     }
 
     /// State of the pair `(i, j)` if it has ever touched.

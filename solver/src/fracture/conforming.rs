@@ -6,7 +6,12 @@
 //! [½, 1]. A cut point within [`SNAP`] of the far vertex is moved onto it (the cut then runs
 //! through that vertex and makes two triangles), so no sliver is left on a neighbour. Otherwise
 //! the children are the triangle `(v_k, p, q)` and the quadrilateral `(p, v_{k+1}, v_{k+2}, q)`,
-//! fanned along its better diagonal into two triangles joined by an intact bond.
+//! fanned along its better diagonal into two triangles joined by an intact bond. If the guards
+//! refuse the centroid cuts of both lines (a piece, or a bisected neighbour's half, would be a
+//! sliver), the cut with one end snapped onto a far vertex is tried instead, whatever its
+//! distance: the element still splits, along a line that misses the centroid, rather than stop
+//! the run on a mesh artefact (on the calibrated scene the guards refused the first split of
+//! every constant-strength case of `size-strength`).
 //!
 //! Each cut point strictly inside an edge is a new node, placed by the parent's affine motion.
 //! Across an intact edge the neighbour triangle is bisected at the cut point (newest-vertex
@@ -89,6 +94,35 @@ fn cut_triangle(p: &[Vec2], d: Vec2) -> Option<Cut> {
     })
 }
 
+/// The cuts of triangle `p` along direction `d` with one end moved onto the far vertex of its
+/// edge whatever its distance: the fallbacks for a cut whose own pieces, or whose bisected
+/// neighbours' halves, the guards refuse (a cut point near a vertex leaves a sliver there). Each
+/// makes two triangles and bisects at most one neighbour; the cut no longer runs through the
+/// centroid. Empty when the cut already runs through a vertex.
+fn snapped_cuts(p: &[Vec2], d: Vec2) -> Vec<Cut> {
+    let xc = (p[0] + p[1] + p[2]) / 3.0;
+    let s: [Real; 3] = std::array::from_fn(|k| cross(&d, &(p[k] - xc)));
+    let Some(k) = (0..3).find(|&k| s[k] * s[(k + 1) % 3] < 0.0 && s[k] * s[(k + 2) % 3] < 0.0)
+    else {
+        return Vec::new();
+    };
+    let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
+    let (v0, v1, v2) = (p[k], p[k1], p[k2]);
+    let tp = s[k] / (s[k] - s[k1]);
+    let tq = s[k] / (s[k] - s[k2]);
+    let (pp, qq) = (v0 + (v1 - v0) * tp, v0 + (v2 - v0) * tq);
+    vec![
+        Cut {
+            pieces: [vec![v0, v1, qq], vec![v1, v2, qq]],
+            points: vec![(k2, qq)],
+        },
+        Cut {
+            pieces: [vec![v0, pp, v2], vec![pp, v1, v2]],
+            points: vec![(k, pp)],
+        },
+    ]
+}
+
 /// The better fan of a convex quadrilateral (the diagonal whose triangles have the larger
 /// smallest angle).
 fn fan_quad(q: &[Vec2]) -> [Vec<Vec2>; 2] {
@@ -150,13 +184,14 @@ impl Topology<'_> {
     /// the calibrated B = 1 m case run past the paper's stop). `i` keeps one piece, the others and the
     /// second halves of bisected neighbours are appended. Returns each appended element with the
     /// element it came from (the parent, or the bisected neighbour that keeps its first half),
-    /// or `None` if the guards refuse both lines.
+    /// and whether the cut had to be snapped onto a vertex ([`snapped_cuts`]: the guards refused
+    /// both centroid cuts); `None` if the guards refuse every cut.
     pub fn split_conforming(
         &mut self,
         i: usize,
         (d1, d2): (Vec2, Vec2),
         guards: &SplitGuards,
-    ) -> Option<Vec<(usize, usize)>> {
+    ) -> Option<(Vec<(usize, usize)>, bool)> {
         let el = &*self.elements;
         let poly = el.ref_polygon(i).to_vec();
         if poly.len() != 3 {
@@ -184,23 +219,38 @@ impl Topology<'_> {
         }
         let parent_area = el.area[i];
         let finv = el.f[i].try_inverse().unwrap_or_else(Mat2::identity);
+        // The centroid cuts of both lines first; only if the guards refuse both, the cuts with
+        // one end snapped onto a vertex. Of those that pass, the one with the larger smaller
+        // piece.
         let mut best: Option<(Cut, Real)> = None;
-        for d in [d1, d2] {
-            let dr = finv * d;
-            if dr.norm() == 0.0 {
-                continue;
+        let mut snapped = false;
+        for fallback in [false, true] {
+            for d in [d1, d2] {
+                let dr = finv * d;
+                if dr.norm() == 0.0 {
+                    continue;
+                }
+                let cuts = if fallback {
+                    snapped_cuts(&poly, dr)
+                } else {
+                    cut_triangle(&poly, dr).into_iter().collect()
+                };
+                for cut in cuts {
+                    let [p1, p2] = &cut.pieces;
+                    let (a1, a2) = (geometry::signed_area(p1), geometry::signed_area(p2));
+                    let ok = a1.min(a2)
+                        >= guards.min_area.max(guards.min_area_fraction * parent_area)
+                        && geometry::min_interior_angle(p1) >= guards.min_angle_rad
+                        && geometry::min_interior_angle(p2) >= guards.min_angle_rad
+                        && self.made_triangles_pass(&cut, &on_edge, i, guards);
+                    if ok && best.as_ref().is_none_or(|b| a1.min(a2) > b.1) {
+                        best = Some((cut, a1.min(a2)));
+                    }
+                }
             }
-            let Some(cut) = cut_triangle(&poly, dr) else {
-                continue;
-            };
-            let [p1, p2] = &cut.pieces;
-            let (a1, a2) = (geometry::signed_area(p1), geometry::signed_area(p2));
-            let ok = a1.min(a2) >= guards.min_area.max(guards.min_area_fraction * parent_area)
-                && geometry::min_interior_angle(p1) >= guards.min_angle_rad
-                && geometry::min_interior_angle(p2) >= guards.min_angle_rad
-                && self.made_triangles_pass(&cut, &on_edge, i, guards);
-            if ok && best.as_ref().is_none_or(|b| a1.min(a2) > b.1) {
-                best = Some((cut, a1.min(a2)));
+            if best.is_some() {
+                snapped = fallback;
+                break;
             }
         }
         let (cut, _) = best?;
@@ -375,7 +425,7 @@ impl Topology<'_> {
             }
         }
         nodes.rebuild_pairs(self.bonds);
-        Some(pairs)
+        Some((pairs, snapped))
     }
 }
 
@@ -447,5 +497,41 @@ mod tests {
         let cut = cut_triangle(&p, d).unwrap();
         assert_eq!(cut.points.len(), 1);
         assert!(cut.pieces.iter().all(|q| q.len() == 3));
+    }
+
+    /// The snapped fallbacks of a cut cover the parent exactly too (1e-12), as two positive
+    /// triangles with one new point on the parent's edges, and each runs through a vertex: for
+    /// every line that leaves a vertex alone there are two, one per far vertex.
+    #[test]
+    fn snapped_cuts_cover_the_parent_through_a_vertex() {
+        let p = [vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(0.3, 0.8)];
+        let area = geometry::signed_area(&p);
+        let mut seen = 0;
+        for deg in (0..180).step_by(7) {
+            let a = (deg as Real).to_radians();
+            for cut in snapped_cuts(&p, vec2(a.cos(), a.sin())) {
+                seen += 1;
+                let sum: Real = cut.pieces.iter().map(|q| geometry::signed_area(q)).sum();
+                assert!((sum - area).abs() < 1e-12, "{deg}°: {sum} vs {area}");
+                assert!(
+                    cut.pieces
+                        .iter()
+                        .all(|q| q.len() == 3 && geometry::signed_area(q) > 0.0)
+                );
+                assert_eq!(cut.points.len(), 1, "{deg}°");
+                let (k, x) = cut.points[0];
+                assert!(
+                    on_segment(&x, &p[k], &p[(k + 1) % 3]),
+                    "{deg}°: {x} off edge {k}"
+                );
+                // The cut's other end is a vertex of the parent, shared by both pieces.
+                let shared: Vec<&Vec2> = p
+                    .iter()
+                    .filter(|v| cut.pieces.iter().all(|q| q.contains(v)))
+                    .collect();
+                assert_eq!(shared.len(), 1, "{deg}°: {cut:?}");
+            }
+        }
+        assert!(seen >= 40, "{seen} fallbacks");
     }
 }

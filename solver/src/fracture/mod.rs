@@ -33,7 +33,7 @@ pub mod topology;
 
 pub use averaging::Averaging;
 pub use criteria::{MeshLine, PeakStrengths, SplitLimits, SplitMode, split_check};
-pub use topology::{SplitGuards, Topology, fragment_sizes, fragments};
+pub use topology::{FragmentSizes, SplitGuards, Topology, fragment_sizes, fragments};
 
 use crate::bond::{BondState, Bonds};
 use crate::element::Elements;
@@ -144,6 +144,9 @@ pub struct FractureCounts {
     pub tension_splits: u64,
     /// Splits refused by the area or angle guards.
     pub refused: u64,
+    /// Conforming splits whose centroid cuts the guards refused, made by a cut with one end
+    /// snapped onto a vertex instead.
+    pub snapped: u64,
 }
 
 /// An element that must split through its centroid, found by the element stage.
@@ -208,16 +211,17 @@ impl Failure {
             // Without averaging (a scene refuses this; a bare system falls back) the
             // neighbourhood is the element.
             (SizeMeasure::Element | SizeMeasure::Neighbourhood, _) => elements.size.clone(),
-            (SizeMeasure::Fragment, _) => {
-                let (id, count) = fragments(n, bonds);
-                let mut area = vec![0.0; count];
-                for i in 0..n {
-                    area[id[i] as usize] += elements.area[i];
-                }
-                (0..n).map(|i| area[id[i] as usize].sqrt()).collect()
-            }
+            (SizeMeasure::Fragment, _) => fragment_lengths(elements, bonds),
             // Not below the averaging length: the check does not resolve a smaller volume.
             (SizeMeasure::Contact, _) => vec![self.size_effect.contact_size().max(length); n],
+            (SizeMeasure::ContactOrFragment, _) => {
+                let contact = self.size_effect.contact_size().max(length);
+                let mut l = fragment_lengths(elements, bonds);
+                for x in &mut l {
+                    *x = x.min(contact);
+                }
+                l
+            }
         };
         for (i, l) in lengths.iter().enumerate() {
             elements.size_factor[i] = self.size_effect.curve.factor(*l);
@@ -264,6 +268,10 @@ impl Failure {
             let pieces = if topo.nodes.is_some() {
                 // Dissolves the parent's cell itself, only if the split goes ahead.
                 topo.split_conforming(i, s.directions, &self.guards)
+                    .map(|(pieces, snapped)| {
+                        self.counts.snapped += u64::from(snapped);
+                        pieces
+                    })
             } else {
                 topo.elements.unmix(i, topo.strain);
                 topo.split_element(i, s.directions, &self.guards, ground_penalty)
@@ -291,4 +299,15 @@ impl Failure {
             None
         }
     }
+}
+
+/// `√A` of the fragment (connected set of intact bonds) that holds each element, m.
+fn fragment_lengths(elements: &Elements, bonds: &Bonds) -> Vec<Real> {
+    let n = elements.len();
+    let (id, count) = fragments(n, bonds);
+    let mut area = vec![0.0; count];
+    for i in 0..n {
+        area[id[i] as usize] += elements.area[i];
+    }
+    (0..n).map(|i| area[id[i] as usize].sqrt()).collect()
 }

@@ -269,11 +269,23 @@ pub fn fragments(n: usize, bonds: &Bonds) -> (Vec<u32>, usize) {
     (out, count as usize)
 }
 
-/// Mean and largest area of the fragments other than the largest one (the intact body), m²;
-/// zeros when there is only one.
-pub fn fragment_sizes(ids: &[u32], count: usize, area: &[Real]) -> (Real, Real) {
+/// The areas of the fragments other than the largest one (the intact body), m²: what
+/// [`fragment_sizes`] returns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FragmentSizes {
+    /// Their mean area (0 when there is only one fragment).
+    pub mean: Real,
+    /// The largest of them (0 when there is only one fragment).
+    pub max: Real,
+    /// Their total: the fragmented area.
+    pub total: Real,
+}
+
+/// The areas of the fragments other than the largest one (the intact body): zeros when there is
+/// only one.
+pub fn fragment_sizes(ids: &[u32], count: usize, area: &[Real]) -> FragmentSizes {
     if count < 2 {
-        return (0.0, 0.0);
+        return FragmentSizes::default();
     }
     let mut a = vec![0.0; count];
     for (i, &f) in ids.iter().enumerate() {
@@ -281,5 +293,10 @@ pub fn fragment_sizes(ids: &[u32], count: usize, area: &[Real]) -> (Real, Real) 
     }
     a.sort_by(|x, y| y.total_cmp(x));
     let rest = &a[1..];
-    (rest.iter().sum::<Real>() / rest.len() as Real, rest[0])
+    let total = rest.iter().sum::<Real>();
+    FragmentSizes {
+        mean: total / rest.len() as Real,
+        max: rest[0],
+        total,
+    }
 }
