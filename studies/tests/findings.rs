@@ -131,7 +131,7 @@ fn quoted(study: &str) -> &'static [f64] {
         ],
         // `size-effect`'s stop of the same case (45.2 MPa at 0.365 s); from the cases'
         // `history.csv` (no results column holds them): the first splits (0.366 s), the second
-        // case's cascade (0.374 s, 5 ms after the preset's), its dip (42.9 MPa at 0.377 s, 1657
+        // case's cascade (0.374 s, 4 ms after the preset's), its dip (42.9 MPa at 0.377 s, 1657
         // splits); from `studies/examples/separation.rs` on the preset from 0.36 s: the pairs at
         // its cascade (0.370 s: 1297 of 2166 touching pairs separated, 4723 separations; 43 of
         // its 130 separations before the first split with a 1 ms hold), the hold alone (about
@@ -140,7 +140,7 @@ fn quoted(study: &str) -> &'static [f64] {
         // below) and s(κB) = 3.37; the preset's case before the snapped cut (47.6 MPa at
         // 0.386 s); the paper's first frame time; the target area (0.25 B²).
         "fragmentation" => &[
-            45.2, 0.365, 0.366, 0.374, 5.0, 42.9, 0.377, 1657.0, 0.370, 1297.0, 2166.0, 4723.0,
+            45.2, 0.365, 0.366, 0.374, 4.0, 42.9, 0.377, 1657.0, 0.370, 1297.0, 2166.0, 4723.0,
             38.0, 83.0, 3166.0, 0.382, 0.371, 1.0, 5e-7, 17.0, 3.37, 47.6, 0.386, 0.12, 43.0,
             130.0, 0.25,
         ],
