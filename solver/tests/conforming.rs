@@ -583,6 +583,57 @@ mod fracture {
         );
     }
 
+    /// A split whose centroid cuts the guards refuse goes ahead along a cut snapped onto a
+    /// vertex, and conserves as any split does. Element 5 of the affine-moving block of
+    /// [`split_conserves_mass_momentum_and_conformity`]: both of its centroid lines (0.4 and
+    /// 1.4 rad) would leave a bisected neighbour's half with an angle below the 10° guard. The
+    /// split is made (one snapped split counted, no refusal, more elements), mass and momentum
+    /// are conserved to 1e-12 relative, the areas sum to the block's (1e-12), every element keeps
+    /// the imposed F (1e-9), and the mesh stays conforming (zero gap on every intact bond).
+    #[test]
+    fn refused_centroid_cuts_split_along_a_snapped_cut() {
+        let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
+        let mut sys = with_failure(&mesh);
+        let b = mat2(1.001, 2e-4, -3e-4, 0.999);
+        let bdot = mat2(0.3, -2.0, 1.5, -0.1);
+        {
+            let nodes = sys.nodes_mut().unwrap();
+            for n in 0..nodes.len() {
+                let x = nodes.reference[n];
+                nodes.x[n] = vec2(0.2, -0.1) + b * x;
+                nodes.v[n] = vec2(1.0, 0.5) + bdot * x;
+            }
+        }
+        sys.sync_elements();
+        let n0 = sys.elements().len();
+        let area0: Real = sys.elements().area.iter().sum();
+        let (m0, p0) = totals(&sys);
+        let d = |a: Real| vec2(a.cos(), a.sin());
+        let split = SplitRequest {
+            element: 5,
+            mode: SplitMode::Shear,
+            directions: (d(0.4), d(1.4)),
+        };
+        assert_eq!(sys.apply_fracture(&[], &[split]), None);
+        let counts = sys.failure().unwrap().counts;
+        assert_eq!((counts.snapped, counts.refused), (1, 0), "{counts:?}");
+        let el = sys.elements();
+        assert!(el.len() > n0, "{} elements from {n0}", el.len());
+        let area: Real = el.area.iter().sum();
+        assert!(relative(area, area0) < 1e-12, "area {area} vs {area0}");
+        let (m1, p1) = totals(&sys);
+        assert!(relative(m1, m0) < 1e-12, "mass {m1} vs {m0}");
+        assert!(
+            (p1 - p0).norm() < 1e-12 * p0.norm(),
+            "momentum {p1} vs {p0}"
+        );
+        for i in 0..el.len() {
+            assert_eq!(el.ref_polygon(i).len(), 3, "element {i}");
+            assert!((el.f[i] - b).norm() < 1e-9, "element {i}: F = {}", el.f[i]);
+        }
+        assert_conforming(&sys, |h| 1e-12 * h);
+    }
+
     /// A crack through a mixing cell keeps the stress its elements carry: on a fanned 8 × 4
     /// block of mixing cells under a non-uniform displacement (so a cell's triangles differ in
     /// volumetric strain and the mean is active), breaking one bond inside every cell dissolves
