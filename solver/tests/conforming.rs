@@ -517,16 +517,13 @@ mod fracture {
         assert!(relative(hi - lo, expected) < 1e-9, "opening {}", hi - lo);
     }
 
-    /// A conforming split conserves mass and linear momentum to 1e-12 relative and keeps the mesh
-    /// conforming: on a block of jittered crossed triangles moving with an affine motion
-    /// (translation, stretch, spin rate), splits in shear of five interior triangles (element 6,
-    /// not 5, since the guards cover the bisected neighbours: both of element 5's lines would
-    /// leave a neighbour half with an angle below 10°) leave
-    /// every element a triangle whose F is the imposed one (1e-9), every intact bond with zero
-    /// gap, the areas summing to the block's (1e-12), and more elements than before (each split
-    /// adds one or two pieces plus one half per bisected neighbour).
-    #[test]
-    fn split_conserves_mass_momentum_and_conformity() {
+    /// Applies `splits` to a block of jittered crossed triangles (8 × 4 cells, 2 m × 1 m)
+    /// moving with an affine motion (translation, stretch, spin rate), and checks what every
+    /// conforming split must keep: the areas sum to the block's (1e-12), mass and linear
+    /// momentum are conserved (1e-12 relative), every element is a triangle whose F is the
+    /// imposed one (1e-9), and every intact bond has zero gap. Returns the system and the
+    /// element count before the splits.
+    fn split_affine_block(splits: &[SplitRequest]) -> (System, usize) {
         let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
         let mut sys = with_failure(&mesh);
         let b = mat2(1.001, 2e-4, -3e-4, 0.999);
@@ -543,26 +540,8 @@ mod fracture {
         let n0 = sys.elements().len();
         let area0: Real = sys.elements().area.iter().sum();
         let (m0, p0) = totals(&sys);
-        let splits: Vec<SplitRequest> = [6usize, 37, 66, 90, 121]
-            .iter()
-            .enumerate()
-            .map(|(k, &e)| {
-                let a = 0.4 + 0.9 * k as Real;
-                let d = |a: Real| vec2(a.cos(), a.sin());
-                SplitRequest {
-                    element: e as u32,
-                    mode: SplitMode::Shear,
-                    directions: (d(a), d(a + 1.0)),
-                }
-            })
-            .collect();
-        assert_eq!(sys.apply_fracture(&[], &splits), None);
+        assert_eq!(sys.apply_fracture(&[], splits), None);
         let el = sys.elements();
-        assert!(
-            el.len() >= n0 + 2 * splits.len(),
-            "{} elements from {n0}",
-            el.len()
-        );
         let area: Real = el.area.iter().sum();
         assert!(relative(area, area0) < 1e-12, "area {area} vs {area0}");
         let (m1, p1) = totals(&sys);
@@ -576,10 +555,48 @@ mod fracture {
             assert!((el.f[i] - b).norm() < 1e-9, "element {i}: F = {}", el.f[i]);
         }
         assert_conforming(&sys, |h| 1e-12 * h);
+        (sys, n0)
+    }
+
+    /// A split request in shear of element `e` along the lines at angles `a` and `a + 1` rad.
+    fn shear_split(e: usize, a: Real) -> SplitRequest {
+        let d = |a: Real| vec2(a.cos(), a.sin());
+        SplitRequest {
+            element: e as u32,
+            mode: SplitMode::Shear,
+            directions: (d(a), d(a + 1.0)),
+        }
+    }
+
+    /// A conforming split conserves mass and linear momentum to 1e-12 relative and keeps the mesh
+    /// conforming: on a block of jittered crossed triangles moving with an affine motion
+    /// (translation, stretch, spin rate), splits in shear of five interior triangles (element 6,
+    /// not 5, whose centroid cuts the guards refuse: see
+    /// [`refused_centroid_cuts_split_along_a_snapped_cut`]) leave every element a triangle whose
+    /// F is the imposed one (1e-9), every intact bond with zero gap, the areas summing to the
+    /// block's (1e-12), and more elements than before (each split adds one or two pieces plus
+    /// one half per bisected neighbour).
+    #[test]
+    fn split_conserves_mass_momentum_and_conformity() {
+        let splits: Vec<SplitRequest> = [6usize, 37, 66, 90, 121]
+            .iter()
+            .enumerate()
+            .map(|(k, &e)| shear_split(e, 0.4 + 0.9 * k as Real))
+            .collect();
+        let (sys, n0) = split_affine_block(&splits);
+        let el = sys.elements();
+        assert!(
+            el.len() >= n0 + 2 * splits.len(),
+            "{} elements from {n0}",
+            el.len()
+        );
+        let counts = sys.failure().unwrap().counts;
+        assert_eq!(counts.refused, 0, "{counts:?}");
         eprintln!(
-            "conforming splits: {} elements from {n0}, {} nodes",
+            "conforming splits: {} elements from {n0}, {} nodes, {} snapped",
             el.len(),
-            sys.nodes().unwrap().len()
+            sys.nodes().unwrap().len(),
+            counts.snapped
         );
     }
 
@@ -592,46 +609,14 @@ mod fracture {
     /// the imposed F (1e-9), and the mesh stays conforming (zero gap on every intact bond).
     #[test]
     fn refused_centroid_cuts_split_along_a_snapped_cut() {
-        let mesh = mesh::structured_quads(Vec2::zeros(), 2.0, 1.0, 8, 4).fanned_jittered(0.2);
-        let mut sys = with_failure(&mesh);
-        let b = mat2(1.001, 2e-4, -3e-4, 0.999);
-        let bdot = mat2(0.3, -2.0, 1.5, -0.1);
-        {
-            let nodes = sys.nodes_mut().unwrap();
-            for n in 0..nodes.len() {
-                let x = nodes.reference[n];
-                nodes.x[n] = vec2(0.2, -0.1) + b * x;
-                nodes.v[n] = vec2(1.0, 0.5) + bdot * x;
-            }
-        }
-        sys.sync_elements();
-        let n0 = sys.elements().len();
-        let area0: Real = sys.elements().area.iter().sum();
-        let (m0, p0) = totals(&sys);
-        let d = |a: Real| vec2(a.cos(), a.sin());
-        let split = SplitRequest {
-            element: 5,
-            mode: SplitMode::Shear,
-            directions: (d(0.4), d(1.4)),
-        };
-        assert_eq!(sys.apply_fracture(&[], &[split]), None);
+        let (sys, n0) = split_affine_block(&[shear_split(5, 0.4)]);
         let counts = sys.failure().unwrap().counts;
         assert_eq!((counts.snapped, counts.refused), (1, 0), "{counts:?}");
-        let el = sys.elements();
-        assert!(el.len() > n0, "{} elements from {n0}", el.len());
-        let area: Real = el.area.iter().sum();
-        assert!(relative(area, area0) < 1e-12, "area {area} vs {area0}");
-        let (m1, p1) = totals(&sys);
-        assert!(relative(m1, m0) < 1e-12, "mass {m1} vs {m0}");
         assert!(
-            (p1 - p0).norm() < 1e-12 * p0.norm(),
-            "momentum {p1} vs {p0}"
+            sys.elements().len() > n0,
+            "{} elements from {n0}",
+            sys.elements().len()
         );
-        for i in 0..el.len() {
-            assert_eq!(el.ref_polygon(i).len(), 3, "element {i}");
-            assert!((el.f[i] - b).norm() < 1e-9, "element {i}: F = {}", el.f[i]);
-        }
-        assert_conforming(&sys, |h| 1e-12 * h);
     }
 
     /// A crack through a mixing cell keeps the stress its elements carry: on a fanned 8 × 4
