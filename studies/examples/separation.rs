@@ -18,24 +18,10 @@ fn main() {
     let every: f64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(1e-3);
     let mut scene = studies::presets::preset(name).unwrap().unwrap();
     scene.failure.stop_at_minimum = false;
-    let mut value = toml::Value::try_from(&scene).unwrap();
     for kv in args.iter().skip(5) {
-        let (k, v) = kv.split_once('=').unwrap();
-        let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("x = {v}"))
-            .map(|t| t["x"].clone())
-            .unwrap_or_else(|_| toml::Value::String(v.to_string()));
-        let mut at = &mut value;
-        let parts: Vec<&str> = k.split('.').collect();
-        for p in &parts[..parts.len() - 1] {
-            at = at
-                .get_mut(*p)
-                .unwrap_or_else(|| panic!("no table {p} in {k}"));
-        }
-        let last = parts[parts.len() - 1];
-        assert!(at.get(last).is_some(), "unknown key {k}");
-        at.as_table_mut().unwrap().insert(last.to_string(), parsed);
+        let (key, value) = studies::study::parse_override(kv).unwrap();
+        scene = studies::study::override_scene(&scene, &key, value, "separation").unwrap();
     }
-    let mut scene: solver::Scene = value.try_into().unwrap();
     scene.run.end_time = t0;
     let half = 0.5 * scene.indenter.width;
     let mut sim = Simulation::new(&scene).unwrap();
